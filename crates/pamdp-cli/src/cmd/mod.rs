@@ -1,0 +1,5 @@
+//! One module per subcommand: parse, call the libraries, print.
+
+pub mod bench_env;
+pub mod demo;
+pub mod replay;

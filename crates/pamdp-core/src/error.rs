@@ -1,0 +1,161 @@
+//! Typed errors of the core vocabulary.
+//!
+//! Every misuse of a space or an environment is reported as one of these values, never as a
+//! panic; an environment that returns an error has left its state unchanged unless the error
+//! says otherwise ([`NoiseError`]).
+
+use thiserror::Error;
+
+/// A space that cannot be built (returned by [`crate::BoxSpace::new`] and
+/// [`crate::ParamActionSpace::new`]).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SpaceError {
+    /// `low` and `high` have different lengths.
+    #[error("box bounds have different lengths: low has {low}, high has {high}")]
+    LengthMismatch {
+        /// Length of `low`.
+        low: usize,
+        /// Length of `high`.
+        high: usize,
+    },
+    /// A bound is NaN, or `low[i] > high[i]`.
+    #[error("box bound {index} is invalid: low = {low}, high = {high} (need low <= high, no NaN)")]
+    InvalidBound {
+        /// The dimension.
+        index: usize,
+        /// Its lower bound.
+        low: f64,
+        /// Its upper bound.
+        high: f64,
+    },
+    /// The box has an infinite bound in dimension `index`, so it cannot be sampled uniformly.
+    #[error("the box is unbounded in dimension {index}, so it cannot be sampled uniformly")]
+    Unbounded {
+        /// The unbounded dimension.
+        index: usize,
+    },
+    /// An action's parameter box has an infinite bound, so it cannot be sampled uniformly.
+    #[error("the parameter box of action {action} ({name}) is unbounded in dimension {index}")]
+    UnboundedParams {
+        /// The action index.
+        action: usize,
+        /// The action's name.
+        name: String,
+        /// The unbounded dimension.
+        index: usize,
+    },
+    /// A parameterized action space needs at least one discrete action.
+    #[error("a parameterized action space needs at least one action")]
+    NoActions,
+    /// A vector given to a box operation has the wrong length.
+    #[error("vector has length {got}, but the box has dimension {expected}")]
+    WrongLength {
+        /// The box dimension.
+        expected: usize,
+        /// The vector's length.
+        got: usize,
+    },
+}
+
+/// A parameterized action `(a, x)` that does not fit its action space.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ActionError {
+    /// The discrete action index is not one of the space's actions.
+    #[error("unknown action index {index}: the action space has {count} actions (0..={last})", last = count - 1)]
+    UnknownAction {
+        /// The index that was given.
+        index: usize,
+        /// The number of actions of the space.
+        count: usize,
+    },
+    /// The parameter vector's length is not the chosen action's parameter dimension.
+    #[error("action {index} ({name}) takes {expected} parameter(s), but {got} were given")]
+    WrongParamCount {
+        /// The action index.
+        index: usize,
+        /// The action's name.
+        name: String,
+        /// The action's parameter dimension.
+        expected: usize,
+        /// The number of parameters given.
+        got: usize,
+    },
+    /// A parameter is NaN or infinite.
+    #[error("parameter {param} of action {index} ({name}) is {value}: parameters must be finite")]
+    NonFiniteParam {
+        /// The action index.
+        index: usize,
+        /// The action's name.
+        name: String,
+        /// The position of the parameter in the action's vector.
+        param: usize,
+        /// The offending value.
+        value: f64,
+    },
+}
+
+/// A recorded noise stream that does not match what the simulator asked for.
+///
+/// Raised at the end of the step in which it happened; the state of that step is not the
+/// recorded one, so the environment ends the episode (it needs a reset).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum NoiseError {
+    /// The simulator asked for more draws than were recorded for the step.
+    #[error("replay noise ran dry in step {step}: the simulator asked for {requested} draws, {recorded} were recorded")]
+    Exhausted {
+        /// The step (0-based, counted since the replay source was built).
+        step: usize,
+        /// Draws the simulator asked for in this step.
+        requested: usize,
+        /// Draws recorded for this step.
+        recorded: usize,
+    },
+    /// The step ended with recorded draws left unused.
+    #[error(
+        "replay noise has draws left over at the end of step {step}: {used} of {recorded} recorded draws were used"
+    )]
+    LeftOver {
+        /// The step (0-based, counted since the replay source was built).
+        step: usize,
+        /// Draws the simulator used.
+        used: usize,
+        /// Draws recorded for this step.
+        recorded: usize,
+    },
+}
+
+/// An environment operation that could not be carried out.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum EnvError {
+    /// The action does not fit the environment's action space.
+    #[error(transparent)]
+    Action(#[from] ActionError),
+    /// `step` was called before the first `reset`, or after the episode ended.
+    #[error("no episode is running (it ended, or was never started): call reset before step")]
+    NeedsReset,
+    /// A raw state given to `reset_to` has the wrong number of values.
+    #[error("a raw {domain} state has {expected} values, but {got} were given")]
+    StateLength {
+        /// The domain's name.
+        domain: &'static str,
+        /// The raw state dimension.
+        expected: usize,
+        /// The number of values given.
+        got: usize,
+    },
+    /// A raw state value given to `reset_to` is not acceptable.
+    #[error("invalid {domain} state: {field} = {value} ({reason})")]
+    InvalidState {
+        /// The domain's name.
+        domain: &'static str,
+        /// The name of the state variable.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What is required of it.
+        reason: &'static str,
+    },
+    /// The noise source did not match the simulator's draws (replay only).
+    #[error(transparent)]
+    Noise(#[from] NoiseError),
+}

@@ -1,0 +1,30 @@
+//! # pamdp-domains — the paper's benchmark domains, exactly as the references run them
+//!
+//! [`goal`] (Robot Soccer Goal) and [`platform`] (Platform) implement
+//! `shared/spec/domains.md`: every constant as the reference's expression, the update order,
+//! every noise draw in its order, clipping, termination and reward, in both [`Variant`]s — the
+//! gym ports (default) and the paper author's original code. Both implement
+//! [`pamdp_core::Env`], take their randomness from a [`pamdp_core::Noise`], and can start from
+//! any complete raw state (`reset_to`).
+//!
+//! [`replay`] reads the golden trajectory format and replays recorded episodes through the
+//! domains; [`make_env`] builds an environment by name.
+//!
+//! Domains know nothing about learning: they depend only on `pamdp-core` (and `libm`, whose
+//! portable `sin`/`cos`/`atan2` make results identical on every machine).
+
+pub mod goal;
+pub mod platform;
+mod registry;
+pub mod replay;
+mod variant;
+mod vec2;
+
+pub use registry::make_env;
+pub use variant::{Domain, UnknownName, Variant};
+pub use vec2::Vec2;
+
+/// The README's examples, compiled and run by `cargo test`.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

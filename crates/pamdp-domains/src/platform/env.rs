@@ -1,0 +1,314 @@
+//! [`PlatformEnv`]: the Platform environment (`domains.md` §2.7, §2.9, §2.10).
+
+use pamdp_core::{BoxSpace, Env, EnvError, LiveNoise, Noise, Outcome, ParamAction, ParamActionSpace, Step};
+
+use super::constants::{
+    DT, ENEMY_SPEED, HOP_DEV, HOP_DY, LEAP_DEV, LEAP_DY, MAX_DX, PARAMETERS_MAX, PARAMETERS_MIN, RUN_SECONDS,
+    TOTAL_WIDTH,
+};
+use super::observation::{GYM_OBS_DIM, ORIGINAL_OBS_DIM, basic_features, gym_observation};
+use super::params::PlatformParams;
+use super::physics::{advance, enemy_update, fall, ground_bound, jump_to, run};
+use super::state::{PlatformState, STATE_DIM};
+use super::world::{FLOOR_Y, PLATFORMS, RIGHT_BOUND, colliding, decollide, on_platforms, touches_enemy};
+use crate::variant::Variant;
+
+/// Index of the run action.
+pub const RUN: usize = 0;
+/// Index of the hop action.
+pub const HOP: usize = 1;
+/// Index of the leap action.
+pub const LEAP: usize = 2;
+
+/// How a Platform episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlatformOutcome {
+    /// The player reached the right end of platform 3.
+    Goal,
+    /// The player touched enemy 1.
+    Enemy1,
+    /// The player touched enemy 2.
+    Enemy2,
+    /// The player fell into gap 1 (x < 475).
+    Gap1,
+    /// The player fell into gap 2.
+    Gap2,
+    /// The step limit was reached.
+    Timeout,
+}
+
+impl PlatformOutcome {
+    /// The outcome's name in the golden files.
+    pub fn label(self) -> &'static str {
+        match self {
+            PlatformOutcome::Goal => "goal",
+            PlatformOutcome::Enemy1 => "enemy1",
+            PlatformOutcome::Enemy2 => "enemy2",
+            PlatformOutcome::Gap1 => "gap1",
+            PlatformOutcome::Gap2 => "gap2",
+            PlatformOutcome::Timeout => "timeout",
+        }
+    }
+}
+
+/// Platform: run, hop and leap over two enemies and two gaps to the end of the level.
+///
+/// Actions (`domains.md` §2.4): `0` run(p), `p ∈ [0, 30]`, for exactly 20 frames; `1` hop(d),
+/// `d ∈ [0, 720]`, and `2` leap(d), `d ∈ [0, 430]`, which fly until landing. Each step's
+/// reward is its x displacement divided by 1035, so the return is the fraction of the level
+/// covered; there is no death penalty. Observation: the gym port's scaled 9-vector, or the
+/// original's raw `[x, vx, enemy x, enemy dx]`. Randomness comes only from `N`.
+#[derive(Debug, Clone)]
+pub struct PlatformEnv<N: Noise = LiveNoise> {
+    params: PlatformParams,
+    noise: N,
+    state: PlatformState,
+    steps: u32,
+    raw: [f64; STATE_DIM],
+    obs: [f64; GYM_OBS_DIM],
+    executed: [f64; 1],
+    running: bool,
+    outcome: Option<PlatformOutcome>,
+    observation_space: BoxSpace,
+    action_space: ParamActionSpace,
+}
+
+/// The action space of both variants (the original does not clip to it).
+pub fn platform_action_space() -> ParamActionSpace {
+    let names = ["run", "hop", "leap"];
+    ParamActionSpace::new((0..3).map(|a| {
+        let bounds = BoxSpace::new(vec![PARAMETERS_MIN[a]], vec![PARAMETERS_MAX[a]]);
+        (names[a], bounds.expect("constant bounds are valid"))
+    }))
+    .expect("the Platform action space is well-formed")
+}
+
+/// The observation space of `variant`.
+fn platform_observation_space(variant: Variant) -> BoxSpace {
+    let space = match variant {
+        Variant::GymPort => BoxSpace::new(vec![0.0; GYM_OBS_DIM], vec![1.0; GYM_OBS_DIM]),
+        Variant::Original => BoxSpace::new(
+            vec![0.0, 0.0, 0.0, -ENEMY_SPEED],
+            vec![TOTAL_WIDTH, MAX_DX, PLATFORMS[1].patrol_right(), ENEMY_SPEED],
+        ),
+    };
+    space.expect("the Platform observation space is well-formed")
+}
+
+impl PlatformEnv<LiveNoise> {
+    /// A Platform environment with live noise seeded by `seed`.
+    pub fn from_seed(params: PlatformParams, seed: u64) -> Self {
+        Self::new(params, LiveNoise::new(seed))
+    }
+}
+
+impl<N: Noise> PlatformEnv<N> {
+    /// A Platform environment drawing its randomness from `noise`. No episode runs until
+    /// `reset`.
+    pub fn new(params: PlatformParams, noise: N) -> Self {
+        Self {
+            params,
+            noise,
+            state: PlatformState::initial(),
+            steps: 0,
+            raw: [0.0; STATE_DIM],
+            obs: [0.0; GYM_OBS_DIM],
+            executed: [0.0],
+            running: false,
+            outcome: None,
+            observation_space: platform_observation_space(params.variant),
+            action_space: platform_action_space(),
+        }
+    }
+
+    /// The environment's options.
+    pub fn params(&self) -> &PlatformParams {
+        &self.params
+    }
+
+    /// The complete simulator state.
+    pub fn platform_state(&self) -> &PlatformState {
+        &self.state
+    }
+
+    /// The noise source.
+    pub fn noise(&self) -> &N {
+        &self.noise
+    }
+
+    /// Starts an episode from an arbitrary complete state (e.g. a recorded or hand-made one).
+    pub fn reset_to(&mut self, state: PlatformState) -> Result<&[f64], EnvError> {
+        state.validate()?;
+        self.start(state);
+        Ok(self.observation())
+    }
+
+    /// How the finished episode ended.
+    pub fn platform_outcome(&self) -> Option<PlatformOutcome> {
+        self.outcome
+    }
+
+    fn start(&mut self, state: PlatformState) {
+        self.state = state;
+        self.steps = 0;
+        self.running = true;
+        self.outcome = None;
+        self.refresh();
+    }
+
+    fn obs_dim(&self) -> usize {
+        match self.params.variant {
+            Variant::GymPort => GYM_OBS_DIM,
+            Variant::Original => ORIGINAL_OBS_DIM,
+        }
+    }
+
+    /// Rewrites the raw-state and observation buffers from the state.
+    fn refresh(&mut self) {
+        self.raw = self.state.to_raw();
+        match self.params.variant {
+            Variant::GymPort => gym_observation(&self.state, &mut self.obs),
+            Variant::Original => self.obs[..ORIGINAL_OBS_DIM].copy_from_slice(&basic_features(&self.state)),
+        }
+    }
+
+    /// The variant's parameter handling.
+    fn executed_param(&self, action: &ParamAction) -> f64 {
+        let p = action.params[0];
+        match self.params.variant {
+            Variant::GymPort => p.clamp(PARAMETERS_MIN[action.index], PARAMETERS_MAX[action.index]),
+            Variant::Original if action.index == RUN => p.abs(),
+            Variant::Original => p,
+        }
+    }
+
+    /// One simulator frame (`domains.md` §2.7); returns the reward and, if it ended, how.
+    #[inline]
+    fn frame(&mut self, action: usize, p: f64, xpos: f64) -> (f64, Option<PlatformOutcome>) {
+        let PlatformState { pos, vel, enemies } = &mut self.state;
+        if on_platforms(*pos) {
+            match action {
+                RUN => run(&mut self.noise, vel, p),
+                HOP => jump_to(&mut self.noise, vel, p, HOP_DY, HOP_DEV),
+                _ => jump_to(&mut self.noise, vel, p, LEAP_DY, LEAP_DEV),
+            }
+        } else {
+            fall(&mut self.noise, vel);
+        }
+        if on_platforms(*pos) {
+            ground_bound(vel);
+        }
+        let active = usize::from(pos.x > PLATFORMS[1].pos.x);
+        advance(pos, vel);
+        let enemy = &mut enemies[active];
+        enemy_update(&mut self.noise, &mut enemy.x, &mut enemy.dx, &PLATFORMS[active]);
+        for plat in &PLATFORMS {
+            if colliding(*pos, plat.pos, plat.size) {
+                decollide(pos, vel, plat);
+                vel.x = 0.0;
+            }
+        }
+        let mut reward = (pos.x - xpos) / TOTAL_WIDTH;
+        let fell = pos.y < FLOOR_Y;
+        let hit = [0, 1].map(|i| touches_enemy(*pos, enemies[i].x));
+        let right = pos.x >= RIGHT_BOUND;
+        let outcome = if right {
+            reward = (RIGHT_BOUND - xpos) / TOTAL_WIDTH;
+            Some(PlatformOutcome::Goal)
+        } else if hit[0] {
+            Some(PlatformOutcome::Enemy1)
+        } else if hit[1] {
+            Some(PlatformOutcome::Enemy2)
+        } else if fell && pos.x < PLATFORMS[1].pos.x {
+            Some(PlatformOutcome::Gap1)
+        } else if fell {
+            Some(PlatformOutcome::Gap2)
+        } else {
+            None
+        };
+        (reward, outcome)
+    }
+}
+
+impl<N: Noise> Env for PlatformEnv<N> {
+    fn name(&self) -> &'static str {
+        "platform"
+    }
+
+    fn observation_space(&self) -> &BoxSpace {
+        &self.observation_space
+    }
+
+    fn action_space(&self) -> &ParamActionSpace {
+        &self.action_space
+    }
+
+    fn max_episode_steps(&self) -> Option<u32> {
+        self.params.max_steps
+    }
+
+    fn reset(&mut self, seed: Option<u64>) -> &[f64] {
+        if let Some(seed) = seed {
+            self.noise.reseed(seed);
+        }
+        self.start(PlatformState::initial());
+        &self.obs[..self.obs_dim()]
+    }
+
+    fn step(&mut self, action: &ParamAction) -> Result<Step<'_>, EnvError> {
+        if !self.running {
+            return Err(EnvError::NeedsReset);
+        }
+        self.action_space.check(action)?;
+        let p = self.executed_param(action);
+        self.executed = [p];
+        let xpos = self.state.pos.x;
+        let mut frames = 0;
+        let mut remaining = RUN_SECONDS;
+        let (reward, mut outcome) = loop {
+            let (reward, outcome) = self.frame(action.index, p, xpos);
+            frames += 1;
+            let running = if action.index == RUN {
+                remaining -= DT;
+                remaining > 0.0
+            } else {
+                !on_platforms(self.state.pos)
+            };
+            if outcome.is_some() || !running {
+                break (reward, outcome);
+            }
+        };
+        self.steps += 1;
+        let truncated = outcome.is_none() && self.params.max_steps == Some(self.steps);
+        if truncated {
+            outcome = Some(PlatformOutcome::Timeout);
+        }
+        self.refresh();
+        self.outcome = outcome;
+        self.running = outcome.is_none();
+        if let Err(err) = self.noise.end_step() {
+            self.running = false;
+            return Err(err.into());
+        }
+        Ok(Step {
+            obs: &self.obs[..self.obs_dim()],
+            reward,
+            terminated: outcome.is_some() && !truncated,
+            truncated,
+            frames,
+            executed: &self.executed,
+        })
+    }
+
+    fn observation(&self) -> &[f64] {
+        &self.obs[..self.obs_dim()]
+    }
+
+    fn state(&self) -> &[f64] {
+        &self.raw
+    }
+
+    fn outcome(&self) -> Option<Outcome> {
+        self.outcome.map(|o| Outcome { label: o.label(), success: o == PlatformOutcome::Goal })
+    }
+}

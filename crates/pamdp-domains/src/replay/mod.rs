@@ -1,0 +1,23 @@
+//! Golden-trajectory replay: read episodes in the golden format (`golden-format.md`), replay
+//! each one from its `initial_state` with its parameters and its recorded (or zero) noise, and
+//! compare the result with what the reference recorded.
+//!
+//! ```
+//! use pamdp_domains::replay::{compare, parse_episode, replay, Tolerance};
+//!
+//! let line = r#"{"domain":"platform","variant":"gym-port","noise_mode":"zero",
+//!   "initial_state":{"state":[0,40,0,0,230,-30,730,-30]},
+//!   "steps":[{"action":0,"params_in":[30],"frames":20,"reward":0.06520289855072464}]}"#;
+//! let golden = parse_episode(&line.replace('\n', ""), 1).unwrap();
+//! let replayed = replay(&golden);
+//! assert!(replayed.error.is_none());
+//! assert_eq!(compare(&replayed.episode, &golden, Tolerance::default()), Ok(()));
+//! ```
+
+mod compare;
+mod format;
+mod run;
+
+pub use compare::{Mismatch, Tolerance, compare};
+pub use format::{FormatError, GoldenEpisode, GoldenStep, InitialState, NoiseMode, parse_episode};
+pub use run::{Replay, ReplayError, ReplayedEpisode, ReplayedStep, replay};

@@ -1,0 +1,159 @@
+//! Replays a golden episode through the domains.
+
+use serde::Serialize;
+use thiserror::Error;
+
+use pamdp_core::{Env, EnvError, Noise, ParamAction, ReplayNoise, ZeroNoise};
+
+use super::format::{GoldenEpisode, GoldenStep, NoiseMode};
+use crate::goal::{GoalEnv, GoalParams, GoalState};
+use crate::platform::{PlatformEnv, PlatformParams, PlatformState};
+use crate::variant::{Domain, Variant};
+
+/// One replayed step, in the order the replay output writes its fields.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReplayedStep {
+    /// The discrete action.
+    pub action: usize,
+    /// The parameters as executed.
+    pub params: Vec<f64>,
+    /// The raw state after the step.
+    pub state: Vec<f64>,
+    /// The observation after the step.
+    pub obs: Vec<f64>,
+    /// Simulator frames run.
+    pub frames: u32,
+    /// The step reward.
+    pub reward: f64,
+    /// Whether the episode ended (terminated or truncated).
+    pub terminal: bool,
+    /// Whether a step limit ended it.
+    pub truncated: bool,
+}
+
+/// A replayed episode: the golden file's header and the steps as our simulator ran them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReplayedEpisode {
+    /// The domain.
+    pub domain: Domain,
+    /// The variant.
+    pub variant: Variant,
+    /// The golden episode's seed, if it had one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<i64>,
+    /// The noise mode.
+    pub noise_mode: NoiseMode,
+    /// How the episode ended, if it did.
+    pub outcome: Option<&'static str>,
+    /// The number of steps replayed.
+    pub n_steps: usize,
+    /// The sum of the replayed rewards.
+    #[serde(rename = "return")]
+    pub ret: f64,
+    /// The replayed steps.
+    pub steps: Vec<ReplayedStep>,
+}
+
+/// Why a replay stopped before the end of the recording.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ReplayError {
+    /// The initial state cannot be loaded.
+    #[error("initial_state: {0}")]
+    InitialState(EnvError),
+    /// The environment refused a step, or the recorded noise did not fit it.
+    #[error("step {step}: {source}")]
+    Step {
+        /// The step.
+        step: usize,
+        /// Why.
+        source: EnvError,
+    },
+    /// The episode ended before the recording did.
+    #[error("the episode ended after {ended} steps, but {recorded} are recorded")]
+    EndedEarly {
+        /// Steps replayed.
+        ended: usize,
+        /// Steps recorded.
+        recorded: usize,
+    },
+}
+
+/// The result of [`replay`]: the steps replayed, and why it stopped early if it did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replay {
+    /// The replayed episode (all steps up to any error).
+    pub episode: ReplayedEpisode,
+    /// Why the replay stopped before the recording's end.
+    pub error: Option<ReplayError>,
+}
+
+/// Replays `golden` from its initial state with its parameters and its recorded (or zero)
+/// noise, checking that every step consumes exactly its recorded draws.
+pub fn replay(golden: &GoldenEpisode) -> Replay {
+    let mut episode = ReplayedEpisode {
+        domain: golden.domain,
+        variant: golden.variant,
+        seed: golden.seed,
+        noise_mode: golden.noise_mode,
+        outcome: None,
+        n_steps: 0,
+        ret: 0.0,
+        steps: Vec::with_capacity(golden.steps.len()),
+    };
+    let error = match golden.noise_mode {
+        NoiseMode::Zero => replay_with(golden, ZeroNoise, &mut episode),
+        NoiseMode::Recorded => {
+            let draws = golden.steps.iter().map(|s| s.noise.clone().unwrap_or_default()).collect();
+            replay_with(golden, ReplayNoise::new(draws), &mut episode)
+        }
+    }
+    .err();
+    episode.n_steps = episode.steps.len();
+    episode.ret = episode.steps.iter().map(|s| s.reward).sum();
+    Replay { episode, error }
+}
+
+fn replay_with<N: Noise>(golden: &GoldenEpisode, noise: N, out: &mut ReplayedEpisode) -> Result<(), ReplayError> {
+    let initial = &golden.initial_state;
+    match golden.domain {
+        Domain::Goal => {
+            let mut env = GoalEnv::new(GoalParams::for_variant(golden.variant), noise);
+            let state = GoalState::from_raw(&initial.state, initial.time).map_err(ReplayError::InitialState)?;
+            env.reset_to(state).map_err(ReplayError::InitialState)?;
+            run_steps(&mut env, &golden.steps, out)
+        }
+        Domain::Platform => {
+            let mut env = PlatformEnv::new(PlatformParams::for_variant(golden.variant), noise);
+            let state = PlatformState::from_raw(&initial.state).map_err(ReplayError::InitialState)?;
+            env.reset_to(state).map_err(ReplayError::InitialState)?;
+            run_steps(&mut env, &golden.steps, out)
+        }
+    }
+}
+
+fn run_steps<E: Env>(env: &mut E, steps: &[GoldenStep], out: &mut ReplayedEpisode) -> Result<(), ReplayError> {
+    let mut action = ParamAction::default();
+    for (i, step) in steps.iter().enumerate() {
+        action.set(step.action, step.input_params().unwrap_or_default());
+        let result = match env.step(&action) {
+            Ok(result) => result,
+            Err(EnvError::NeedsReset) => {
+                return Err(ReplayError::EndedEarly { ended: i, recorded: steps.len() });
+            }
+            Err(source) => return Err(ReplayError::Step { step: i, source }),
+        };
+        let replayed = ReplayedStep {
+            action: step.action,
+            params: result.executed.to_vec(),
+            state: Vec::new(),
+            obs: result.obs.to_vec(),
+            frames: result.frames,
+            reward: result.reward,
+            terminal: result.done(),
+            truncated: result.truncated,
+        };
+        out.steps.push(ReplayedStep { state: env.state().to_vec(), ..replayed });
+        out.outcome = env.outcome().map(|o| o.label);
+    }
+    Ok(())
+}
