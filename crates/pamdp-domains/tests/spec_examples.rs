@@ -7,23 +7,9 @@ use pamdp_domains::goal::constants::{KICKABLE, MAX_TIME};
 use pamdp_domains::goal::{GoalEnv, GoalOutcome, GoalParams, GoalState, KickTarget};
 use pamdp_domains::platform::{HOP, PlatformEnv, PlatformOutcome, PlatformParams, PlatformState, RUN};
 
-/// The gym port's start after `env.seed(3); env.reset()` (`domains.md` §1.14).
-const SEED3_START: [f64; 14] = [
-    0.0,
-    -7.426420345716935,
-    0.0,
-    0.0,
-    0.35554136604401804,
-    14.5,
-    -2.042265595072158,
-    0.0,
-    0.0,
-    -2.7860512875457752,
-    1.4999330844889456,
-    -6.869463666923802,
-    0.0,
-    0.0,
-];
+mod common;
+
+use common::GOAL_SEED3_START as SEED3_START;
 
 fn goal_zero(params: GoalParams, raw: &[f64], time: u32) -> GoalEnv<ZeroNoise> {
     let mut env = GoalEnv::new(params, ZeroNoise);

@@ -215,9 +215,9 @@ impl<N: Noise> GoalEnv<N> {
             if outcome.is_some() {
                 return (reward, frames, outcome);
             }
-            let settled =
-                can_kick(&self.state.player, &self.state.ball) && self.state.ball.vel.norm() <= SETTLED_BALL_SPEED;
-            if kick && settled {
+            // A kick-to decision ends once the ball is at the player's feet and nearly still.
+            let (player, ball) = (&self.state.player, &self.state.ball);
+            if kick && can_kick(player, ball) && ball.vel.norm() <= SETTLED_BALL_SPEED {
                 return (reward, frames, None);
             }
             if frames >= self.params.frame_limit {
