@@ -39,11 +39,6 @@ impl Vec2 {
     pub fn clip(self, lo: f64, hi: f64) -> Self {
         Self { x: self.x.clamp(lo, hi), y: self.y.clamp(lo, hi) }
     }
-
-    /// Whether both components are finite.
-    pub fn is_finite(self) -> bool {
-        self.x.is_finite() && self.y.is_finite()
-    }
 }
 
 impl Add for Vec2 {

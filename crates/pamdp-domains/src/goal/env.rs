@@ -107,11 +107,6 @@ impl<N: Noise> GoalEnv<N> {
         &self.state
     }
 
-    /// The noise source.
-    pub fn noise(&self) -> &N {
-        &self.noise
-    }
-
     /// Starts an episode from an arbitrary complete state (e.g. a recorded or hand-made one).
     pub fn reset_to(&mut self, state: GoalState) -> Result<&[f64], EnvError> {
         state.validate()?;

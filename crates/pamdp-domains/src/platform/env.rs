@@ -131,11 +131,6 @@ impl<N: Noise> PlatformEnv<N> {
         &self.state
     }
 
-    /// The noise source.
-    pub fn noise(&self) -> &N {
-        &self.noise
-    }
-
     /// Starts an episode from an arbitrary complete state (e.g. a recorded or hand-made one).
     pub fn reset_to(&mut self, state: PlatformState) -> Result<&[f64], EnvError> {
         state.validate()?;
@@ -186,17 +181,18 @@ impl<N: Noise> PlatformEnv<N> {
     #[inline]
     fn frame(&mut self, action: usize, p: f64, xpos: f64) -> (f64, Option<PlatformOutcome>) {
         let PlatformState { pos, vel, enemies } = &mut self.state;
-        if on_platforms(*pos) {
+        // The reference tests this twice, before and after the action; the action changes only
+        // the velocity, so both tests agree.
+        let grounded = on_platforms(*pos);
+        if grounded {
             match action {
                 RUN => run(&mut self.noise, vel, p),
                 HOP => jump_to(&mut self.noise, vel, p, HOP_DY, HOP_DEV),
                 _ => jump_to(&mut self.noise, vel, p, LEAP_DY, LEAP_DEV),
             }
+            ground_bound(vel);
         } else {
             fall(&mut self.noise, vel);
-        }
-        if on_platforms(*pos) {
-            ground_bound(vel);
         }
         let active = usize::from(pos.x > PLATFORMS[1].pos.x);
         advance(pos, vel);
