@@ -142,17 +142,11 @@ fn run_steps<E: Env>(env: &mut E, steps: &[GoldenStep], out: &mut ReplayedEpisod
             }
             Err(source) => return Err(ReplayError::Step { step: i, source }),
         };
-        let replayed = ReplayedStep {
-            action: step.action,
-            params: result.executed.to_vec(),
-            state: Vec::new(),
-            obs: result.obs.to_vec(),
-            frames: result.frames,
-            reward: result.reward,
-            terminal: result.done(),
-            truncated: result.truncated,
-        };
-        out.steps.push(ReplayedStep { state: env.state().to_vec(), ..replayed });
+        // Copy what the step lent out before reading the state from the environment.
+        let (params, obs) = (result.executed.to_vec(), result.obs.to_vec());
+        let (frames, reward, terminal, truncated) = (result.frames, result.reward, result.done(), result.truncated);
+        let state = env.state().to_vec();
+        out.steps.push(ReplayedStep { action: step.action, params, state, obs, frames, reward, terminal, truncated });
         out.outcome = env.outcome().map(|o| o.label);
     }
     Ok(())
