@@ -13,7 +13,7 @@ use crate::action::ParamAction;
 use crate::env::Env;
 use crate::error::{ActionError, EnvError};
 use crate::seed::{Rng, derive_seed, rng_from_seed};
-use crate::space::ParamActionSpace;
+use crate::space::{BoxSpace, ParamActionSpace};
 
 /// What `check_env` exercises.
 #[derive(Debug, Clone, PartialEq)]
@@ -191,21 +191,24 @@ fn check_observation<E: Env>(env: &E, when: &str) -> Result<(), ContractViolatio
     Ok(())
 }
 
-/// A uniform discrete action with parameters uniform in the box widened by `out_of_range`.
-fn wide_action(space: &ParamActionSpace, rng: &mut Rng, out_of_range: f64) -> ParamAction {
-    let index = rng.random_range(0..space.num_actions());
-    let bounds = &space.actions()[index].params;
-    let params = bounds
-        .low()
-        .iter()
-        .zip(bounds.high())
-        .map(|(&lo, &hi)| {
-            let margin = (hi - lo) * out_of_range;
-            let u: f64 = rng.random();
-            (lo - margin) + ((hi + margin) - (lo - margin)) * u
-        })
-        .collect::<Vec<f64>>();
-    ParamAction::new(index, params)
+/// `space` with every parameter box widened by `out_of_range` of its width on each side.
+fn widened(space: &ParamActionSpace, out_of_range: f64) -> Result<ParamActionSpace, ContractViolation> {
+    let wide = space.actions().iter().map(|spec| {
+        let (low, high) = spec
+            .params
+            .low()
+            .iter()
+            .zip(spec.params.high())
+            .map(|(&lo, &hi)| {
+                let margin = (hi - lo) * out_of_range;
+                (lo - margin, hi + margin)
+            })
+            .unzip();
+        BoxSpace::new(low, high).map(|b| (spec.name.clone(), b))
+    });
+    wide.collect::<Result<Vec<_>, _>>()
+        .and_then(ParamActionSpace::new)
+        .map_err(|e| ContractViolation(format!("cannot widen the action space by {out_of_range}: {e}")))
 }
 
 /// The malformed variants of `action` that every environment must refuse.
@@ -237,12 +240,13 @@ fn twin_episode<E: Env>(
     summary: &mut CheckSummary,
 ) -> Result<(Vec<ParamAction>, Vec<Record>), ContractViolation> {
     let space = a.action_space().clone();
+    let wide = widened(&space, options.out_of_range)?;
     let limit = a.max_episode_steps();
     let mut actions = Vec::new();
     let mut records = Vec::new();
     loop {
         let t = records.len();
-        let action = wide_action(&space, policy, options.out_of_range);
+        let action = wide.sample(policy);
         if policy.random_bool(0.3) {
             for bad in malformed(&space, &action) {
                 let before = (bits(a.observation()), bits(a.state()));

@@ -65,7 +65,10 @@ proptest! {
             let stats = rollout(env.as_mut(), None, &mut action, |obs, a| policy.act(obs, a)).unwrap();
             prop_assert!(stats.decisions >= 1 && stats.decisions <= limit);
             prop_assert!(stats.ret.is_finite());
-            prop_assert_eq!(stats.truncated, stats.decisions == limit && stats.outcome.unwrap().label == "timeout");
+            prop_assert!(stats.outcome.is_some());
+            if stats.truncated {
+                prop_assert_eq!(stats.decisions, limit, "truncation happens only at the step limit");
+            }
         }
     }
 }

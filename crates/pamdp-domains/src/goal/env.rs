@@ -45,7 +45,7 @@ pub struct GoalEnv<N: Noise = LiveNoise> {
     noise: N,
     state: GoalState,
     obs: [f64; STATE_DIM],
-    executed: Vec<f64>,
+    executed: ParamAction,
     running: bool,
     outcome: Option<GoalOutcome>,
     observation_space: BoxSpace,
@@ -89,7 +89,7 @@ impl<N: Noise> GoalEnv<N> {
             noise,
             state: GoalState::default(),
             obs: [0.0; STATE_DIM],
-            executed: Vec::with_capacity(2),
+            executed: ParamAction::new(KICK_TO, Vec::with_capacity(2)),
             running: false,
             outcome: None,
             observation_space: goal_observation_space(),
@@ -124,7 +124,7 @@ impl<N: Noise> GoalEnv<N> {
         self.obs = state.to_raw();
         self.running = true;
         self.outcome = None;
-        self.executed.clear();
+        self.executed.params.clear();
     }
 
     /// The initial state of `domains.md` §1.4: the player on the half-way line at a uniform
@@ -148,28 +148,24 @@ impl<N: Noise> GoalEnv<N> {
         }
     }
 
-    /// The variant's parameter handling; leaves the executed parameters in `self.executed`.
-    fn behaviour(&mut self, action: &ParamAction) -> Behaviour {
-        self.executed.clear();
-        self.executed.extend_from_slice(&action.params);
-        if self.params.variant == Variant::GymPort || action.index != KICK_TO {
-            // The gym port clips every action to its box; the original's shoot clips h itself.
-            let bounds = &self.action_space.actions()[action.index].params;
-            for (v, (&lo, &hi)) in self.executed.iter_mut().zip(bounds.low().iter().zip(bounds.high())) {
-                *v = v.clamp(lo, hi);
-            }
+    /// Checks `action` and applies the variant's parameter handling, leaving the executed
+    /// parameters in `self.executed`: the gym port clips every action to its box; the original
+    /// leaves kick-to unbounded, and its shoot clips `h` itself (to the same box).
+    fn behaviour(&mut self, action: &ParamAction) -> Result<Behaviour, EnvError> {
+        self.executed.set(action.index, &action.params);
+        if self.params.variant == Variant::Original && action.index == KICK_TO {
+            self.action_space.check(&self.executed)?;
+        } else {
+            self.action_space.clip(&mut self.executed)?;
         }
-        match action.index {
-            KICK_TO => {
-                let x = self.executed[0];
-                let y = match self.params.kick_target {
-                    KickTarget::Diagonal => x,
-                    KickTarget::Point => self.executed[1],
-                };
-                Behaviour::KickTo(Vec2::new(x, y))
-            }
-            _ => Behaviour::Shoot(self.executed[0]),
-        }
+        let x = &self.executed.params;
+        Ok(match action.index {
+            KICK_TO => match self.params.kick_target {
+                KickTarget::Diagonal => Behaviour::KickTo(Vec2::new(x[0], x[0])),
+                KickTarget::Point => Behaviour::KickTo(Vec2::new(x[0], x[1])),
+            },
+            _ => Behaviour::Shoot(x[0]),
+        })
     }
 
     /// One simulator frame; returns the reward and, if the episode ended, how.
@@ -252,8 +248,7 @@ impl<N: Noise> Env for GoalEnv<N> {
         if !self.running {
             return Err(EnvError::NeedsReset);
         }
-        self.action_space.check(action)?;
-        let behaviour = self.behaviour(action);
+        let behaviour = self.behaviour(action)?;
         self.state.time += 1;
         let (reward, frames, outcome) = if self.state.time == MAX_TIME {
             (-goal_distance(self.state.ball.pos), 0, Some(GoalOutcome::Timeout))
@@ -274,7 +269,7 @@ impl<N: Noise> Env for GoalEnv<N> {
             terminated: outcome.is_some() && !truncated,
             truncated,
             frames,
-            executed: &self.executed,
+            executed: &self.executed.params,
         })
     }
 
