@@ -5,5 +5,11 @@
 //! authors' code, and `MPDQN`, the later re-implementation): see `shared/spec/algorithms.md`.
 
 mod error;
+pub mod linear_q;
+pub mod sarsa_lambda;
+pub mod traces;
 
 pub use error::{LearnError, ParamError};
+pub use linear_q::LinearQ;
+pub use sarsa_lambda::{AlphaBound, SarsaLambda, SarsaParams, StepSize, Transition};
+pub use traces::AccumulatingTraces;

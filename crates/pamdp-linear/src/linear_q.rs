@@ -1,0 +1,95 @@
+//! Linear action values `Q_ω(s, b) = ω_b · φ(s)`, one weight vector per discrete action
+//! (`algorithms.md` §3, §4). The same type holds direct eNAC's softmax preferences (§7).
+
+/// `ω_b · φ` for every discrete action `b`; the weights of all actions in one flat,
+/// action-major vector `[ω_0, ω_1, …]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearQ {
+    n_features: usize,
+    omega: Vec<f64>,
+}
+
+impl LinearQ {
+    /// All-zero weights (§4.5) for `n_actions` actions over `n_features` features.
+    pub fn zeros(n_actions: usize, n_features: usize) -> Self {
+        Self { n_features, omega: vec![0.0; n_actions * n_features] }
+    }
+
+    /// The number of discrete actions.
+    pub fn num_actions(&self) -> usize {
+        self.omega.len().checked_div(self.n_features).unwrap_or(0)
+    }
+
+    /// The length of φ.
+    pub fn num_features(&self) -> usize {
+        self.n_features
+    }
+
+    /// All weights, action-major.
+    pub fn omega(&self) -> &[f64] {
+        &self.omega
+    }
+
+    /// All weights, action-major, for in-place updates.
+    pub fn omega_mut(&mut self) -> &mut [f64] {
+        &mut self.omega
+    }
+
+    /// `ω_b`.
+    pub fn weights(&self, b: usize) -> &[f64] {
+        &self.omega[b * self.n_features..(b + 1) * self.n_features]
+    }
+
+    /// `Q(s, b) = ω_b · φ(s)`.
+    pub fn value(&self, b: usize, phi: &[f64]) -> f64 {
+        dot(self.weights(b), phi)
+    }
+
+    /// `Q(s, b)` for every `b`, into `out`.
+    pub fn values(&self, phi: &[f64], out: &mut [f64]) {
+        for (b, q) in out.iter_mut().enumerate() {
+            *q = self.value(b, phi);
+        }
+    }
+}
+
+/// `x · y`, summed in four interleaved lanes (vectorizes; differs from a left-to-right sum only
+/// in rounding).
+pub fn dot(x: &[f64], y: &[f64]) -> f64 {
+    debug_assert_eq!(x.len(), y.len());
+    let mut lanes = [0.0; 4];
+    let (xc, xr) = x.as_chunks::<4>();
+    let (yc, yr) = y.as_chunks::<4>();
+    for (a, b) in xc.iter().zip(yc) {
+        for k in 0..4 {
+            lanes[k] += a[k] * b[k];
+        }
+    }
+    let tail: f64 = xr.iter().zip(yr).map(|(a, b)| a * b).sum();
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_per_action_dot_products() {
+        let mut q = LinearQ::zeros(2, 3);
+        q.omega_mut().copy_from_slice(&[1.0, 2.0, 3.0, -1.0, 0.5, 0.0]);
+        let mut out = [0.0; 2];
+        q.values(&[1.0, 1.0, 2.0], &mut out);
+        assert_eq!(out, [9.0, -0.5]);
+        assert_eq!(q.num_actions(), 2);
+        assert_eq!(q.weights(1), &[-1.0, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn dot_handles_every_tail_length() {
+        for n in 0..11 {
+            let x: Vec<f64> = (0..n).map(|i| i as f64 + 1.0).collect();
+            let expected: f64 = x.iter().map(|v| v * v).sum();
+            assert_eq!(dot(&x, &x), expected, "n = {n}");
+        }
+    }
+}

@@ -1,0 +1,343 @@
+//! Gradient-descent Sarsa(λ) with linear features and accumulating traces: the paper's
+//! Q-LEARN (`algorithms.md` §4, corrections C8 of `learner-goldens.md`).
+//!
+//! One [`SarsaLambda::update`] per decision, in the references' order:
+//! `Γ ← γ^k` (SMDP) or `γ`; `δ ← r − ω_a·φ + [bootstrap] Γ ω_{a'}·φ'` with the pre-update
+//! weights; `e_b ← λγ e_b` for every `b` (plain γ), `e_a ← e_a + φ`; the adaptive-α bound, if
+//! any; `ω_b ← ω_b + (α δ) e_b / ν` for every `b`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ParamError;
+use crate::linear_q::{LinearQ, dot};
+use crate::traces::AccumulatingTraces;
+
+/// The step size α of the weight update (§4.3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
+pub enum StepSize {
+    /// α fixed for the whole run (Goal: 0.01).
+    Fixed {
+        /// α.
+        alpha: f64,
+    },
+    /// `α_t = α0 · h / (h + t)` with `t` the 0-based Sarsa episode index (ORIG Goal's
+    /// fixed-parameter Sarsa baseline: α0 = 0.01, h = 100; §8).
+    Decaying {
+        /// α0.
+        alpha0: f64,
+        /// The horizon `h`.
+        horizon: f64,
+    },
+    /// Start at α0 and shrink by the Dabney & Barto (2012) bound; α persists for the whole
+    /// run, never reset between phases (Platform: α0 = 1.0).
+    Adaptive {
+        /// α0.
+        alpha0: f64,
+        /// The form of the bound.
+        bound: AlphaBound,
+    },
+}
+
+/// The two forms of the adaptive-α bound (§4.3, `learner-goldens.md` §3.6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AlphaBound {
+    /// ORIG: `β = γ (e_{a'}·φ') − e_a·φ` (plain γ, no ν, next term also at terminal states);
+    /// `α ← min(α, 1/|β|)` whatever the sign of β.
+    Orig,
+    /// MPDQN: `β = −e_a·(φ/ν) + [not terminal] Γ e_{a'}·(φ'/ν)`; only when `β < 0`,
+    /// `α ← min(α, 1/|β|)`.
+    Mpdqn,
+}
+
+/// The hyper-parameters of Sarsa(λ) (§4, tables of §10).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SarsaParams {
+    /// The step size (§4.3).
+    pub alpha: StepSize,
+    /// The trace decay λ ∈ [0, 1] (§4.4: Goal 0.1, Platform 0.5).
+    pub lambda: f64,
+    /// The discount γ ∈ [0, 1] (§4.2: Goal 0.9 per decision, Platform 0.999 per frame).
+    pub gamma: f64,
+    /// Discount the bootstrap term by `γ^k`, `k` the frames the decision took (§4.2: Platform).
+    pub smdp_discount: bool,
+    /// Bootstrap even on the terminal transition (§4.1: ORIG Goal's bug, reproduced).
+    pub bootstrap_terminal: bool,
+}
+
+impl SarsaParams {
+    /// Checks every field once; `prefix` names the parameters in errors (e.g. `sarsa`).
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(ParamError::new(format!("{prefix}.{name}"), format!("must be finite and > 0, got {v}")))
+            }
+        };
+        match self.alpha {
+            StepSize::Fixed { alpha } => positive("alpha.alpha", alpha)?,
+            StepSize::Decaying { alpha0, horizon } => {
+                positive("alpha.alpha0", alpha0)?;
+                positive("alpha.horizon", horizon)?;
+            }
+            StepSize::Adaptive { alpha0, .. } => positive("alpha.alpha0", alpha0)?,
+        }
+        for (name, v) in [("lambda", self.lambda), ("gamma", self.gamma)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(ParamError::new(format!("{prefix}.{name}"), format!("must lie in [0, 1], got {v}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One decision as Sarsa sees it: `(φ, a, r, φ', a')`, whether it ended the episode and the
+/// frames it took.
+#[derive(Debug, Clone, Copy)]
+pub struct Transition<'a> {
+    /// φ(s).
+    pub phi: &'a [f64],
+    /// The action taken in `s`.
+    pub action: usize,
+    /// The reward.
+    pub reward: f64,
+    /// φ(s').
+    pub phi_next: &'a [f64],
+    /// The action chosen in `s'` (sampled before the update, §1).
+    pub action_next: usize,
+    /// Whether the episode ended (terminated or truncated).
+    pub terminal: bool,
+    /// The simulator frames the decision took (`k` of γ^k).
+    pub frames: u32,
+}
+
+/// What one update computed (for diagnostics and conformance tests).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UpdateInfo {
+    /// The TD error δ.
+    pub delta: f64,
+    /// The α used in the weight update (after this step's bound).
+    pub alpha: f64,
+    /// The adaptive bound's β, when the step size is adaptive.
+    pub bound: Option<f64>,
+}
+
+/// A non-finite TD error or bound: the weights were left unchanged.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("non-finite TD error δ = {delta}")]
+pub struct NonFiniteTd {
+    /// The offending δ.
+    pub delta: f64,
+}
+
+/// Sarsa(λ)'s own state: the traces and the α in force. The action values ω it updates belong
+/// to the agent and are passed to [`SarsaLambda::update`].
+#[derive(Debug, Clone)]
+pub struct SarsaLambda {
+    params: SarsaParams,
+    traces: AccumulatingTraces,
+    inv_nu: Vec<f64>,
+    alpha: f64,
+}
+
+impl SarsaLambda {
+    /// Sarsa(λ) for `n_actions` actions over features whose learning-rate divisors are `nu`
+    /// (§3.3). `params` must have been validated.
+    pub fn new(params: SarsaParams, n_actions: usize, nu: &[f64]) -> Self {
+        let alpha = match params.alpha {
+            StepSize::Fixed { alpha } => alpha,
+            StepSize::Decaying { alpha0, .. } | StepSize::Adaptive { alpha0, .. } => alpha0,
+        };
+        Self {
+            params,
+            traces: AccumulatingTraces::zeros(n_actions, nu.len()),
+            inv_nu: nu.iter().map(|v| 1.0 / v).collect(),
+            alpha,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &SarsaParams {
+        &self.params
+    }
+
+    /// The α in force.
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+
+    /// Sets the α in force (to continue a run, or to start an adaptive α elsewhere than α0).
+    pub fn set_alpha(&mut self, alpha: f64) {
+        self.alpha = alpha;
+    }
+
+    /// Starts Sarsa episode `episode` (0-based count of Sarsa episodes so far): zeroes the
+    /// traces and, for a decaying step size, sets `α = α0 h / (h + t)`.
+    pub fn begin_episode(&mut self, episode: u64) {
+        self.traces.clear();
+        if let StepSize::Decaying { alpha0, horizon } = self.params.alpha {
+            self.alpha = alpha0 * horizon / (horizon + episode as f64);
+        }
+    }
+
+    /// One Sarsa(λ) update of the action values `q`. Fails, leaving the weights as they were, if
+    /// δ or the bound is not finite.
+    pub fn update(&mut self, q: &mut LinearQ, t: &Transition<'_>) -> Result<UpdateInfo, NonFiniteTd> {
+        let p = self.params;
+        let discount = if p.smdp_discount { libm::pow(p.gamma, f64::from(t.frames)) } else { p.gamma };
+        let q_sa = q.value(t.action, t.phi);
+        let mut delta = t.reward - q_sa;
+        if !t.terminal || p.bootstrap_terminal {
+            delta += discount * q.value(t.action_next, t.phi_next);
+        }
+        if !delta.is_finite() {
+            return Err(NonFiniteTd { delta });
+        }
+        self.traces.decay_and_accumulate(p.lambda * p.gamma, t.action, t.phi);
+        let bound = match p.alpha {
+            StepSize::Adaptive { bound, .. } => Some(self.apply_bound(bound, discount, t)),
+            _ => None,
+        };
+        if bound.is_some_and(|b| !b.is_finite()) {
+            return Err(NonFiniteTd { delta });
+        }
+        let step = self.alpha * delta;
+        let n = self.inv_nu.len();
+        for (w, e) in q.omega_mut().chunks_exact_mut(n).zip(self.traces.all().chunks_exact(n)) {
+            for ((w, e), inv_nu) in w.iter_mut().zip(e).zip(&self.inv_nu) {
+                *w += step * e * inv_nu;
+            }
+        }
+        Ok(UpdateInfo { delta, alpha: self.alpha, bound })
+    }
+
+    fn apply_bound(&mut self, form: AlphaBound, discount: f64, t: &Transition<'_>) -> f64 {
+        let e_a = self.traces.trace(t.action);
+        let e_next = self.traces.trace(t.action_next);
+        let beta = match form {
+            AlphaBound::Orig => self.params.gamma * dot(e_next, t.phi_next) - dot(e_a, t.phi),
+            AlphaBound::Mpdqn => {
+                let scaled = |e: &[f64], phi: &[f64]| -> f64 {
+                    e.iter().zip(phi).zip(&self.inv_nu).map(|((e, p), inv)| e * (p * inv)).sum()
+                };
+                let mut beta = -scaled(e_a, t.phi);
+                if !t.terminal {
+                    beta += discount * scaled(e_next, t.phi_next);
+                }
+                beta
+            }
+        };
+        if form == AlphaBound::Orig || beta < 0.0 {
+            self.alpha = self.alpha.min(1.0 / beta.abs());
+        }
+        beta
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(alpha: StepSize) -> SarsaParams {
+        SarsaParams { alpha, lambda: 0.5, gamma: 0.9, smdp_discount: false, bootstrap_terminal: false }
+    }
+
+    fn fresh(params: SarsaParams, n_actions: usize, nu: &[f64]) -> (SarsaLambda, LinearQ) {
+        (SarsaLambda::new(params, n_actions, nu), LinearQ::zeros(n_actions, nu.len()))
+    }
+
+    fn transition<'a>(phi: &'a [f64], a: usize, r: f64, phi_next: &'a [f64], a_next: usize) -> Transition<'a> {
+        Transition { phi, action: a, reward: r, phi_next, action_next: a_next, terminal: false, frames: 1 }
+    }
+
+    #[test]
+    fn one_update_by_hand() {
+        // Two actions, features (1, 0.5), ν = (1, 2); ω = 0 so δ = r.
+        let (mut s, mut q) = fresh(params(StepSize::Fixed { alpha: 0.1 }), 2, &[1.0, 2.0]);
+        let info = s.update(&mut q, &transition(&[1.0, 0.5], 1, 2.0, &[1.0, 1.0], 0)).unwrap();
+        assert_eq!(info.delta, 2.0);
+        // e_1 = φ, ω_1 = 0.1 · 2 · (1, 0.5) / (1, 2) = (0.2, 0.05).
+        assert_eq!(q.weights(1), &[0.2, 0.05]);
+        assert_eq!(q.weights(0), &[0.0, 0.0]);
+        // Next: δ = 0 − ω_0·φ + 0.9 ω_1·φ' with a' = 1: 0.9 · 0.25 = 0.225.
+        let info = s.update(&mut q, &transition(&[1.0, 1.0], 0, 0.0, &[1.0, 1.0], 1)).unwrap();
+        assert!((info.delta - 0.225).abs() < 1e-15);
+        // e_1 = 0.45 (1, 0.5), e_0 = (1, 1).
+        let w1 = [0.2 + 0.1 * 0.225 * 0.45, 0.05 + 0.1 * 0.225 * 0.225 / 2.0];
+        assert!((q.weights(1)[0] - w1[0]).abs() < 1e-15 && (q.weights(1)[1] - w1[1]).abs() < 1e-15);
+        assert!((q.weights(0)[0] - 0.0225).abs() < 1e-15 && (q.weights(0)[1] - 0.01125).abs() < 1e-15);
+    }
+
+    #[test]
+    fn terminal_transitions_bootstrap_only_when_asked() {
+        let t = Transition { terminal: true, ..transition(&[1.0], 0, 1.0, &[1.0], 0) };
+        for (boot, expected) in [(false, 1.0), (true, 1.0 + 0.9 * 0.5)] {
+            let (mut s, mut q) =
+                fresh(SarsaParams { bootstrap_terminal: boot, ..params(StepSize::Fixed { alpha: 0.1 }) }, 1, &[1.0]);
+            q.omega_mut()[0] = 0.5;
+            assert!((s.update(&mut q, &t).unwrap().delta - (expected - 0.5)).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn smdp_discount_uses_gamma_to_the_frames() {
+        let (mut s, mut q) =
+            fresh(SarsaParams { smdp_discount: true, ..params(StepSize::Fixed { alpha: 0.1 }) }, 1, &[1.0]);
+        q.omega_mut()[0] = 1.0;
+        let t = Transition { frames: 3, ..transition(&[0.0], 0, 0.0, &[1.0], 0) };
+        assert!((s.update(&mut q, &t).unwrap().delta - 0.9f64.powi(3)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_orig_bound_shrinks_alpha_whatever_the_sign() {
+        let (mut s, mut q) = fresh(params(StepSize::Adaptive { alpha0: 1.0, bound: AlphaBound::Orig }), 1, &[1.0, 1.0]);
+        // e = φ = (2, 2); β = 0.9 e·φ' − e·φ = 0.9·4 − 8 = −4.4 → α = 1/4.4.
+        let info = s.update(&mut q, &transition(&[2.0, 2.0], 0, 0.0, &[1.0, 1.0], 0)).unwrap();
+        assert!((info.bound.unwrap() + 4.4).abs() < 1e-12);
+        assert!((info.alpha - 1.0 / 4.4).abs() < 1e-15);
+        // A positive β = 0.9·(e·φ') − e·φ with e = 0.45·(2,2) + (0.1, 0.1) = (1, 1), φ' = (3, 3):
+        // 0.9·6 − 0.2 = 5.2 > 0 still bounds α (1/5.2 < 1/4.4).
+        let info = s.update(&mut q, &transition(&[0.1, 0.1], 0, 0.0, &[3.0, 3.0], 0)).unwrap();
+        assert!(info.bound.unwrap() > 0.0);
+        assert!((info.alpha - 1.0 / info.bound.unwrap()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_mpdqn_bound_applies_only_to_negative_beta() {
+        let (mut s, mut q) = fresh(params(StepSize::Adaptive { alpha0: 1.0, bound: AlphaBound::Mpdqn }), 1, &[2.0]);
+        // e = φ = 0.5; β = −e·φ/ν + 0.9 e·φ'/ν = −0.125 + 0.9·0.5·3/2 = 0.55 > 0: α unchanged.
+        let info = s.update(&mut q, &transition(&[0.5], 0, 0.0, &[3.0], 0)).unwrap();
+        assert!((info.bound.unwrap() - 0.55).abs() < 1e-15);
+        assert_eq!(info.alpha, 1.0);
+        // At a terminal transition only −e·φ/ν counts: e = 0.45·0.5 + 4 = 4.225, β = −4.225·2 = −8.45.
+        let t = Transition { terminal: true, ..transition(&[4.0], 0, 0.0, &[3.0], 0) };
+        let info = s.update(&mut q, &t).unwrap();
+        assert!((info.bound.unwrap() + 8.45).abs() < 1e-12);
+        assert!((info.alpha - 1.0 / 8.45).abs() < 1e-15);
+    }
+
+    #[test]
+    fn decaying_alpha_follows_the_episode_count() {
+        let (mut s, _) = fresh(params(StepSize::Decaying { alpha0: 0.01, horizon: 100.0 }), 1, &[1.0]);
+        s.begin_episode(100);
+        assert!((s.alpha() - 0.005).abs() < 1e-18);
+    }
+
+    #[test]
+    fn a_nan_reward_is_an_error_and_changes_nothing() {
+        let (mut s, mut q) = fresh(params(StepSize::Fixed { alpha: 0.1 }), 1, &[1.0]);
+        assert!(s.update(&mut q, &transition(&[1.0], 0, f64::NAN, &[1.0], 0)).is_err());
+        assert_eq!(q.omega(), &[0.0]);
+    }
+
+    #[test]
+    fn invalid_parameters_name_the_field() {
+        let bad = SarsaParams { lambda: 1.5, ..params(StepSize::Fixed { alpha: 0.1 }) };
+        assert_eq!(bad.validate("sarsa").unwrap_err().field, "sarsa.lambda");
+        let bad = params(StepSize::Fixed { alpha: -0.1 });
+        assert_eq!(bad.validate("sarsa").unwrap_err().field, "sarsa.alpha.alpha");
+    }
+}

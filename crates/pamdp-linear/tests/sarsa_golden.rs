@@ -1,0 +1,132 @@
+//! Conformance: the 16 recorded Sarsa(λ) episodes of the reference code bases
+//! (`data/golden/learners/sarsa_*.json`, `learner-goldens.md` §3.6), replayed through
+//! [`SarsaLambda::update`] from the recorded φ, actions, rewards and frames: every TD error,
+//! every α in force (adaptive bounds included), the weights after the first steps and at the end.
+
+use pamdp_linear::{AlphaBound, LinearQ, SarsaLambda, SarsaParams, StepSize, Transition};
+use serde_json::Value;
+
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/golden/learners/");
+
+fn load(name: &str) -> Value {
+    let text = std::fs::read_to_string(format!("{DIR}{name}")).unwrap_or_else(|e| panic!("{name}: {e}"));
+    serde_json::from_str(&text).unwrap()
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn close(mine: f64, reference: f64) -> bool {
+    (mine - reference).abs() <= 1e-9 * reference.abs().max(1.0)
+}
+
+/// The code base's Sarsa settings (`algorithms.md` §4, §10).
+fn params(codebase: &str, domain: &str) -> SarsaParams {
+    match (codebase, domain) {
+        ("orig", "goal") => SarsaParams {
+            alpha: StepSize::Fixed { alpha: 0.01 },
+            lambda: 0.1,
+            gamma: 0.9,
+            smdp_discount: false,
+            bootstrap_terminal: true,
+        },
+        ("mpdqn", "goal") => SarsaParams {
+            alpha: StepSize::Fixed { alpha: 0.01 },
+            lambda: 0.1,
+            gamma: 0.9,
+            smdp_discount: false,
+            bootstrap_terminal: false,
+        },
+        (_, "platform") => SarsaParams {
+            alpha: StepSize::Adaptive {
+                alpha0: 1.0,
+                bound: if codebase == "orig" { AlphaBound::Orig } else { AlphaBound::Mpdqn },
+            },
+            lambda: 0.5,
+            gamma: 0.999,
+            smdp_discount: true,
+            bootstrap_terminal: false,
+        },
+        _ => unreachable!(),
+    }
+}
+
+fn replay(codebase: &str, domain: &str, ep: usize) -> f64 {
+    let name = format!("sarsa_{codebase}_{domain}_ep{ep}.json");
+    let file = load(&name);
+    let nu = floats(&load(&format!("fourier_{codebase}_{domain}.json"))["nu"]);
+    let params = params(codebase, domain);
+    assert_eq!(file["lmbda"].as_f64().unwrap(), params.lambda, "{name}: λ");
+    assert_eq!(file["gamma"].as_f64().unwrap(), params.gamma, "{name}: γ");
+    let mut sarsa = SarsaLambda::new(params, 3, &nu);
+    let mut q = LinearQ::zeros(3, nu.len());
+    if let Some(alpha) = file["alpha_start"].as_f64() {
+        sarsa.set_alpha(alpha);
+    }
+    if let Some(rows) = file["omega_start"].as_array() {
+        for (b, row) in rows.iter().enumerate() {
+            q.omega_mut()[b * nu.len()..(b + 1) * nu.len()].copy_from_slice(&floats(row));
+        }
+    }
+    sarsa.begin_episode(file["episode_index"].as_u64().unwrap());
+    let steps = file["steps"].as_array().unwrap();
+    let mut worst = 0.0f64;
+    let mut check = |what: String, mine: f64, reference: f64| {
+        assert!(close(mine, reference), "{name} {what}: mine {mine}, reference {reference}");
+        worst = worst.max((mine - reference).abs() / reference.abs().max(1.0));
+    };
+    for (i, step) in steps.iter().enumerate() {
+        let phi = floats(&step["phi"]);
+        let phi_next = match steps.get(i + 1) {
+            Some(next) => floats(&next["phi"]),
+            None => floats(&step["phi_next"]),
+        };
+        let t = Transition {
+            phi: &phi,
+            action: step["a"].as_u64().unwrap() as usize,
+            reward: step["r"].as_f64().unwrap(),
+            phi_next: &phi_next,
+            action_next: step["a_next"].as_u64().unwrap() as usize,
+            terminal: step["terminal"].as_bool().unwrap(),
+            frames: step["k"].as_u64().unwrap() as u32,
+        };
+        let q_sa = q.value(t.action, t.phi);
+        check(format!("step {i} q_sa"), q_sa, step["q_sa"].as_f64().unwrap());
+        let info = sarsa.update(&mut q, &t).unwrap();
+        check(format!("step {i} δ"), info.delta, step["delta"].as_f64().unwrap());
+        check(format!("step {i} α"), info.alpha, step["alpha"].as_f64().unwrap());
+        if let Some(beta) = step.get("alpha_bound").and_then(Value::as_f64) {
+            check(format!("step {i} β"), info.bound.unwrap(), beta);
+        }
+        if let Some(rows) = step.get("omega_after").and_then(Value::as_array) {
+            for (b, row) in rows.iter().enumerate() {
+                for (j, (m, r)) in q.weights(b).iter().zip(floats(row)).enumerate() {
+                    check(format!("step {i} ω[{b}][{j}]"), *m, r);
+                }
+            }
+        }
+    }
+    for (b, row) in file["omega_end"].as_array().unwrap().iter().enumerate() {
+        for (j, (m, r)) in q.weights(b).iter().zip(floats(row)).enumerate() {
+            check(format!("end ω[{b}][{j}]"), *m, r);
+        }
+    }
+    if let Some(alpha) = file["alpha_end"].as_f64() {
+        check("α end".into(), sarsa.alpha(), alpha);
+    }
+    worst
+}
+
+#[test]
+fn every_recorded_sarsa_episode_is_reproduced() {
+    let mut worst = 0.0f64;
+    for codebase in ["orig", "mpdqn"] {
+        for domain in ["goal", "platform"] {
+            for ep in 0..4 {
+                worst = worst.max(replay(codebase, domain, ep));
+            }
+        }
+    }
+    eprintln!("largest relative deviation over the 16 episodes: {worst:e}");
+}
