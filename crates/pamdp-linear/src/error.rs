@@ -42,6 +42,14 @@ pub enum LearnError {
         /// Which quantity, e.g. `TD error` or `eNAC natural gradient`.
         what: &'static str,
     },
+    /// eNAC's least-squares solve failed.
+    #[error("eNAC least squares failed after training episode {episode}: {message}")]
+    LeastSquares {
+        /// The 0-based index of the batch's last training episode.
+        episode: u64,
+        /// What went wrong.
+        message: String,
+    },
     /// The observation does not fit the learner's features.
     #[error("observation of length {got} is too short for the features (need {need})")]
     ObservationLength {

@@ -1,0 +1,358 @@
+//! The reference settings of every algorithm on both domains, as data (`algorithms.md` §10).
+//!
+//! A [`Preset`] is a complete description of a learner: environment, features, policies and
+//! algorithm parameters. `*-orig` presets reproduce the paper author's code (ORIG) on the
+//! original simulators; `*-mpdqn` presets reproduce the later MP-DQN re-implementation on the
+//! gym ports. Every value below cites the spec section it comes from.
+
+use pamdp_domains::{Domain, Variant};
+use serde::{Deserialize, Serialize};
+
+use crate::budget::BudgetRule;
+use crate::direct_enac::DirectEnacParams;
+use crate::enac::{BaselineFeatures, EnacParams};
+use crate::environment::EnvSpec;
+use crate::error::ParamError;
+use crate::fixed_sarsa::FixedSarsaParams;
+use crate::fourier::FourierSpec;
+use crate::gaussian::GaussianSpec;
+use crate::param_features::{ParamFeatures, goal_policy, platform_policy};
+use crate::q_features;
+use crate::qpamdp::{QPamdpExploration, QPamdpParams, QPamdpSchedule};
+use crate::sarsa_lambda::{AlphaBound, SarsaParams, StepSize};
+use crate::softmax::SoftmaxRule;
+use crate::temperature::Temperature;
+
+/// Which algorithm, with its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// Q-PAMDP(k) (§2): Sarsa(λ) and eNAC alternating on a fixed schedule.
+    Qpamdp(QPamdpParams),
+    /// Direct eNAC policy search over (ω, θ) (§7).
+    DirectEnac(DirectEnacParams),
+    /// Sarsa(λ) with θ fixed at θ0 (§8).
+    FixedSarsa(FixedSarsaParams),
+}
+
+impl Algorithm {
+    /// Checks every field once.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        match self {
+            Algorithm::Qpamdp(p) => p.validate(),
+            Algorithm::DirectEnac(p) => p.validate(),
+            Algorithm::FixedSarsa(p) => p.validate(),
+        }
+    }
+
+    /// The smallest episode budget in which the algorithm does what it is for (one eNAC update).
+    pub fn min_episodes(&self) -> u64 {
+        match self {
+            Algorithm::Qpamdp(p) => p.min_episodes(),
+            Algorithm::DirectEnac(p) => p.enac.rollouts as u64,
+            Algorithm::FixedSarsa(_) => 1,
+        }
+    }
+}
+
+/// A complete learner definition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Preset {
+    /// The preset's name, e.g. `goal-qpamdp1-orig`.
+    pub name: String,
+    /// One line saying what it is.
+    pub description: String,
+    /// The environment (§9.2 for the episode caps).
+    pub env: EnvSpec,
+    /// The Fourier basis φ of the discrete tier (§3).
+    pub features: FourierSpec,
+    /// The Gaussian parameter policy π^a_θ with θ0 (§6).
+    pub policy: GaussianSpec,
+    /// The softmax sampling walk and greedy branch of the code base (§1, corrections C4, C5).
+    pub softmax: SoftmaxRule,
+    /// The algorithm and its hyper-parameters (§2–§8, §10).
+    pub algorithm: Algorithm,
+    /// The default number of training episodes (MPDQN's default; the paper prints none).
+    pub episodes: u64,
+}
+
+impl Preset {
+    /// Checks every field once, and that the parts fit together.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.env.validate()?;
+        self.features.validate().map_err(|e| prefixed("features", e))?;
+        self.policy.validate().map_err(|e| prefixed("policy", e))?;
+        self.algorithm.validate()?;
+        self.validate_episodes(self.episodes)
+    }
+
+    /// Checks that a budget of `episodes` training episodes fits the algorithm's schedule.
+    pub fn validate_episodes(&self, episodes: u64) -> Result<(), ParamError> {
+        let need = self.algorithm.min_episodes();
+        if episodes < need {
+            return Err(ParamError::new(
+                "episodes",
+                format!(
+                    "{episodes} training episodes are fewer than the {need} the schedule of `{}` needs before its \
+                     first update",
+                    self.name
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn prefixed(prefix: &str, e: ParamError) -> ParamError {
+    ParamError::new(format!("{prefix}.{}", e.field), e.message)
+}
+
+/// The names of the built-in presets, in the order `pamdp presets` lists them.
+pub const NAMES: [&str; 12] = [
+    "goal-qpamdp1-orig",
+    "goal-qpamdp-inf-orig",
+    "goal-enac-orig",
+    "goal-fixed-sarsa-orig",
+    "goal-qpamdp-mpdqn",
+    "platform-qpamdp1-orig",
+    "platform-qpamdp-inf-orig",
+    "platform-enac-orig",
+    "platform-fixed-sarsa-orig",
+    "platform-qpamdp-mpdqn",
+    "platform-qpamdp1-orig-2015",
+    "platform-qpamdp-inf-orig-2015",
+];
+
+/// A name that is not a built-in preset.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown preset `{0}`; the presets are: {names}", names = NAMES.join(", "))]
+pub struct UnknownPreset(pub String);
+
+/// Every built-in preset.
+pub fn all() -> Vec<Preset> {
+    NAMES.iter().map(|name| by_name(name).expect("every listed preset exists")).collect()
+}
+
+/// The built-in preset `name`.
+pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
+    let preset = match name {
+        "goal-qpamdp1-orig" => goal_orig(
+            name,
+            "Goal, Q-PAMDP(1) as the paper's code: 2000 Sarsa episodes, then 1 eNAC update (50 rollouts) + 50 Sarsa per cycle",
+            goal_qpamdp_orig(QPamdpSchedule { init_episodes: 2000, updates_per_cycle: 1, relearn_episodes: 50 }),
+        ),
+        "goal-qpamdp-inf-orig" => goal_orig(
+            name,
+            "Goal, Q-PAMDP(∞) as the paper's code: 2000 Sarsa episodes, then 1000 eNAC updates + 2000 Sarsa per cycle",
+            goal_qpamdp_orig(QPamdpSchedule { init_episodes: 2000, updates_per_cycle: 1000, relearn_episodes: 2000 }),
+        ),
+        "goal-enac-orig" => goal_orig(
+            name,
+            "Goal, direct eNAC policy search over (ω, θ) with a softmax on the Fourier features (τ = 1)",
+            Algorithm::DirectEnac(DirectEnacParams {
+                enac: goal_enac(),
+                baseline: BaselineFeatures::GoalPlayerY,
+                temperature: 1.0,
+                budget_rule: BudgetRule::Exact,
+            }),
+        ),
+        "goal-fixed-sarsa-orig" => goal_orig(
+            name,
+            "Goal, Sarsa(λ) with the parameters fixed at θ0 and α = 0.01·100/(100 + t), as the paper's code",
+            Algorithm::FixedSarsa(FixedSarsaParams {
+                sarsa: SarsaParams {
+                    alpha: StepSize::Decaying { alpha0: 0.01, horizon: 100.0 },
+                    ..goal_sarsa(true)
+                },
+                exploration: Temperature::constant(1.0),
+            }),
+        ),
+        "goal-qpamdp-mpdqn" => Preset {
+            name: name.into(),
+            description: "Goal, Q-PAMDP as MP-DQN's run_goal_qpamdp.py: 4000 Sarsa episodes, then 1000 greedy eNAC \
+                          updates + 2000 Sarsa per cycle, on the gym port"
+                .into(),
+            env: EnvSpec { domain: Domain::Goal, variant: Variant::GymPort, max_steps: None },
+            features: q_features::goal_mpdqn(),
+            policy: goal_policy(ParamFeatures::GoalKick5),
+            softmax: SoftmaxRule::Mpdqn,
+            algorithm: Algorithm::Qpamdp(QPamdpParams {
+                sarsa: goal_sarsa(false),
+                enac: goal_enac(),
+                baseline: BaselineFeatures::GoalPlayerY,
+                schedule: QPamdpSchedule { init_episodes: 4000, updates_per_cycle: 1000, relearn_episodes: 2000 },
+                exploration: QPamdpExploration {
+                    init: Temperature::constant(1.0),
+                    rollout: Temperature::GREEDY,
+                    relearn: Temperature::constant(1.0),
+                },
+                budget_rule: BudgetRule::Overshoot,
+            }),
+            episodes: DEFAULT_EPISODES,
+        },
+        "platform-qpamdp1-orig" => platform_orig(
+            name,
+            "Platform, Q-PAMDP(1) as the paper's code (HEAD): 10 000 Sarsa episodes, then 1 greedy eNAC update + 10 \
+             Sarsa (τ reset to 1, ×0.95) per cycle",
+            platform_qpamdp_orig(10, 0.95, 1),
+        ),
+        "platform-qpamdp-inf-orig" => platform_orig(
+            name,
+            "Platform, Q-PAMDP(∞) as the paper's code (HEAD): 10 000 Sarsa episodes, then 180 greedy eNAC updates + \
+             1000 Sarsa (τ reset to 1, ×0.995) per cycle",
+            platform_qpamdp_orig(1000, 0.995, 180),
+        ),
+        "platform-enac-orig" => platform_orig(
+            name,
+            "Platform, direct eNAC policy search over (ω, θ) with a softmax on the Fourier features (τ = 0.01)",
+            Algorithm::DirectEnac(DirectEnacParams {
+                enac: platform_enac(),
+                baseline: BaselineFeatures::Constant,
+                temperature: 0.01,
+                budget_rule: BudgetRule::Exact,
+            }),
+        ),
+        "platform-fixed-sarsa-orig" => platform_orig(
+            name,
+            "Platform, Sarsa(λ) with the parameters fixed at θ0, adaptive α and τ = 1 × 0.996 per episode, as the \
+             paper's code",
+            Algorithm::FixedSarsa(FixedSarsaParams {
+                sarsa: platform_sarsa(AlphaBound::Orig),
+                exploration: Temperature { start: 1.0, cooling: 0.996 },
+            }),
+        ),
+        "platform-qpamdp-mpdqn" => Preset {
+            name: name.into(),
+            description: "Platform, Q-PAMDP as MP-DQN's run_platform_qpamdp.py: 2401 Fourier features, 10 000 Sarsa \
+                          episodes, then 180 greedy eNAC updates + 1000 Sarsa per cycle, on the gym port (200-step cap)"
+                .into(),
+            env: EnvSpec { domain: Domain::Platform, variant: Variant::GymPort, max_steps: Some(200) },
+            features: q_features::platform_mpdqn(),
+            policy: platform_policy(ParamFeatures::PlatformGym),
+            softmax: SoftmaxRule::Mpdqn,
+            algorithm: Algorithm::Qpamdp(QPamdpParams {
+                sarsa: platform_sarsa(AlphaBound::Mpdqn),
+                enac: platform_enac(),
+                baseline: BaselineFeatures::Constant,
+                schedule: QPamdpSchedule { init_episodes: 10_000, updates_per_cycle: 180, relearn_episodes: 1000 },
+                exploration: QPamdpExploration {
+                    init: Temperature { start: 1.0, cooling: 0.995 },
+                    rollout: Temperature::GREEDY,
+                    relearn: Temperature { start: 1.0, cooling: 0.995 },
+                },
+                budget_rule: BudgetRule::Overshoot,
+            }),
+            episodes: DEFAULT_EPISODES,
+        },
+        "platform-qpamdp1-orig-2015" => platform_orig(
+            name,
+            "Platform, Q-PAMDP(1) as the paper's code at submission (b9ef4f5, Sep 2015): 25 re-learn episodes per cycle",
+            platform_qpamdp_orig(25, 0.95, 1),
+        ),
+        "platform-qpamdp-inf-orig-2015" => platform_orig(
+            name,
+            "Platform, Q-PAMDP(∞) as the paper's code at submission (b9ef4f5, Sep 2015): re-learn cooling ×0.99",
+            platform_qpamdp_orig(1000, 0.99, 180),
+        ),
+        _ => return Err(UnknownPreset(name.into())),
+    };
+    Ok(preset)
+}
+
+/// The default budget: MPDQN's run scripts' 20 000 training episodes (§10; the paper and ORIG
+/// record none).
+pub const DEFAULT_EPISODES: u64 = 20_000;
+
+fn goal_orig(name: &str, description: &str, algorithm: Algorithm) -> Preset {
+    Preset {
+        name: name.into(),
+        description: description.into(),
+        env: EnvSpec { domain: Domain::Goal, variant: Variant::Original, max_steps: None },
+        features: q_features::goal_orig(),
+        policy: goal_policy(ParamFeatures::GoalKick5),
+        softmax: SoftmaxRule::Orig,
+        algorithm,
+        episodes: DEFAULT_EPISODES,
+    }
+}
+
+fn platform_orig(name: &str, description: &str, algorithm: Algorithm) -> Preset {
+    Preset {
+        name: name.into(),
+        description: description.into(),
+        env: EnvSpec { domain: Domain::Platform, variant: Variant::Original, max_steps: None },
+        features: q_features::platform_orig(),
+        policy: platform_policy(ParamFeatures::PlatformOrig),
+        softmax: SoftmaxRule::Orig,
+        algorithm,
+        episodes: DEFAULT_EPISODES,
+    }
+}
+
+/// Goal's Sarsa(λ): α = 0.01 fixed, λ = 0.1, γ = 0.9 per decision (§4.2–§4.4); ORIG
+/// bootstraps on terminal transitions (§4.1).
+fn goal_sarsa(bootstrap_terminal: bool) -> SarsaParams {
+    SarsaParams {
+        alpha: StepSize::Fixed { alpha: 0.01 },
+        lambda: 0.1,
+        gamma: 0.9,
+        smdp_discount: false,
+        bootstrap_terminal,
+    }
+}
+
+/// Platform's Sarsa(λ): α from 1.0 with the adaptive bound, λ = 0.5, γ = 0.999 per frame
+/// (§4.2–§4.4).
+fn platform_sarsa(bound: AlphaBound) -> SarsaParams {
+    SarsaParams {
+        alpha: StepSize::Adaptive { alpha0: 1.0, bound },
+        lambda: 0.5,
+        gamma: 0.999,
+        smdp_discount: true,
+        bootstrap_terminal: false,
+    }
+}
+
+/// Goal's eNAC: 50 rollouts, β = 0.1, normalised (§5).
+fn goal_enac() -> EnacParams {
+    EnacParams { rollouts: 50, step_size: 0.1, normalise: true, rcond: 1e-15 }
+}
+
+/// Platform's eNAC: 50 rollouts, β = 1.0, not normalised (§5).
+fn platform_enac() -> EnacParams {
+    EnacParams { rollouts: 50, step_size: 1.0, normalise: false, rcond: 1e-15 }
+}
+
+/// ORIG Goal's Q-PAMDP: softmax τ = 1 in every phase, eNAC rollouts included (§4.6, §11.13).
+fn goal_qpamdp_orig(schedule: QPamdpSchedule) -> Algorithm {
+    Algorithm::Qpamdp(QPamdpParams {
+        sarsa: goal_sarsa(true),
+        enac: goal_enac(),
+        baseline: BaselineFeatures::GoalPlayerY,
+        schedule,
+        exploration: QPamdpExploration {
+            init: Temperature::constant(1.0),
+            rollout: Temperature::constant(1.0),
+            relearn: Temperature::constant(1.0),
+        },
+        budget_rule: BudgetRule::Exact,
+    })
+}
+
+/// ORIG Platform's Q-PAMDP: 10 000 initial Sarsa episodes with τ = 1 × 0.996, greedy eNAC
+/// rollouts, re-learn phases with τ reset to 1 (§2, §4.6).
+fn platform_qpamdp_orig(relearn_episodes: u64, relearn_cooling: f64, updates_per_cycle: u64) -> Algorithm {
+    Algorithm::Qpamdp(QPamdpParams {
+        sarsa: platform_sarsa(AlphaBound::Orig),
+        enac: platform_enac(),
+        baseline: BaselineFeatures::Constant,
+        schedule: QPamdpSchedule { init_episodes: 10_000, updates_per_cycle, relearn_episodes },
+        exploration: QPamdpExploration {
+            init: Temperature { start: 1.0, cooling: 0.996 },
+            rollout: Temperature::GREEDY,
+            relearn: Temperature { start: 1.0, cooling: relearn_cooling },
+        },
+        budget_rule: BudgetRule::Exact,
+    })
+}
