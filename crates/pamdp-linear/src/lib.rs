@@ -5,5 +5,9 @@
 //! authors' code, and `MPDQN`, the later re-implementation): see `shared/spec/algorithms.md`.
 
 mod error;
+pub mod gaussian;
+pub mod param_features;
 
 pub use error::{LearnError, ParamError};
+pub use gaussian::{ActionPolicySpec, GaussianPolicy, GaussianSpec, NoiseConstant, ScoreForm};
+pub use param_features::{ParamFeatures, goal_policy, keeper_projection, platform_policy};
