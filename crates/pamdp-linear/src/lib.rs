@@ -5,11 +5,21 @@
 //! authors' code, and `MPDQN`, the later re-implementation): see `shared/spec/algorithms.md`.
 
 mod error;
+pub mod budget;
+pub mod environment;
+pub mod gaussian;
 pub mod linear_q;
+pub mod param_features;
 pub mod sarsa_lambda;
+pub mod temperature;
 pub mod traces;
 
+pub use budget::{Budget, BudgetRule};
+pub use environment::EnvSpec;
 pub use error::{LearnError, ParamError};
+pub use gaussian::{ActionPolicySpec, GaussianPolicy, GaussianSpec, NoiseConstant, ScoreForm};
 pub use linear_q::LinearQ;
+pub use param_features::{ParamFeatures, goal_policy, keeper_projection, platform_policy};
 pub use sarsa_lambda::{AlphaBound, SarsaLambda, SarsaParams, StepSize, Transition};
+pub use temperature::Temperature;
 pub use traces::AccumulatingTraces;
