@@ -22,6 +22,10 @@ enum Command {
     Replay(cmd::replay::Args),
     /// Measure a domain's simulation speed under a uniform-random policy, in one thread.
     BenchEnv(cmd::bench_env::Args),
+    /// List the built-in learner presets, or print one in full as JSON.
+    Presets(cmd::presets::Args),
+    /// Train one agent from a preset (one run, one thread) and write its learning curve.
+    Train(cmd::train::Args),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +34,8 @@ fn main() -> ExitCode {
         Command::Demo(args) => cmd::demo::run(&args),
         Command::Replay(args) => cmd::replay::run(&args),
         Command::BenchEnv(args) => cmd::bench_env::run(&args),
+        Command::Presets(args) => cmd::presets::run(&args),
+        Command::Train(args) => cmd::train::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -2,4 +2,6 @@
 
 pub mod bench_env;
 pub mod demo;
+pub mod presets;
 pub mod replay;
+pub mod train;
