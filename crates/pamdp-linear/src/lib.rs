@@ -5,5 +5,8 @@
 //! authors' code, and `MPDQN`, the later re-implementation): see `shared/spec/algorithms.md`.
 
 mod error;
+pub mod fourier;
+pub mod q_features;
 
 pub use error::{LearnError, ParamError};
+pub use fourier::{Enumeration, FourierBasis, FourierSpec, NuForm};
