@@ -109,11 +109,12 @@ impl LinearAgent {
             )));
         }
         for a in 0..self.num_actions() {
-            if space.params(a).dim() != self.policy.param_dim(a) {
+            let dim = space.params(a).map_or(0, |b| b.dim());
+            if dim != self.policy.param_dim(a) {
                 return Err(mismatch(format!(
                     "action {a} has {} parameters in the policy, {} in the environment",
                     self.policy.param_dim(a),
-                    space.params(a).dim()
+                    dim
                 )));
             }
         }

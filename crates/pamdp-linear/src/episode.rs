@@ -4,7 +4,7 @@
 use std::mem;
 
 use pamdp_core::seed::Rng;
-use pamdp_core::{Env, EnvError};
+use pamdp_core::Env;
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
@@ -76,10 +76,6 @@ impl Ctx<'_> {
         (self.sink)(&record);
         self.budget.count_one();
     }
-
-    fn env_error(&self, source: EnvError) -> LearnError {
-        LearnError::Env { episode: self.budget.used(), source }
-    }
 }
 
 /// The per-decision step result copied out of the environment.
@@ -90,7 +86,8 @@ struct StepOut {
 }
 
 fn step(agent: &mut LinearAgent, ctx: &mut Ctx<'_>) -> Result<StepOut, LearnError> {
-    let s = ctx.env.step(&agent.buf.action).map_err(|e| ctx.env_error(e))?;
+    let episode = ctx.budget.used();
+    let s = ctx.env.step(&agent.buf.action).map_err(|source| LearnError::Env { episode, source })?;
     let n = agent.buf.obs_next.len();
     agent.buf.obs_next.copy_from_slice(&s.obs[..n]);
     Ok(StepOut { reward: s.reward, done: s.done(), frames: s.frames })
