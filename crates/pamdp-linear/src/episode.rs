@@ -3,8 +3,8 @@
 
 use std::mem;
 
-use pamdp_core::seed::Rng;
 use pamdp_core::Env;
+use pamdp_core::seed::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;

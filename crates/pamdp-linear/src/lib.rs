@@ -15,13 +15,13 @@
 //!   baselines), driven over an episode [`budget`] by [`trainer::Trainer`];
 //! * [`presets`]: the reference settings of every algorithm on both domains, as data.
 
-mod error;
 pub mod agent;
 pub mod budget;
 pub mod direct_enac;
 pub mod enac;
 pub mod environment;
 pub mod episode;
+mod error;
 pub mod fixed_sarsa;
 pub mod fourier;
 pub mod gaussian;
@@ -33,8 +33,8 @@ pub mod qpamdp;
 pub mod sarsa_lambda;
 pub mod softmax;
 pub mod temperature;
-pub mod trainer;
 pub mod traces;
+pub mod trainer;
 
 pub use agent::LinearAgent;
 pub use budget::{Budget, BudgetRule};
@@ -53,5 +53,5 @@ pub use qpamdp::{QPamdp, QPamdpExploration, QPamdpParams, QPamdpSchedule};
 pub use sarsa_lambda::{AlphaBound, SarsaLambda, SarsaParams, StepSize, Transition};
 pub use softmax::SoftmaxRule;
 pub use temperature::Temperature;
-pub use trainer::{Learner, Trainer};
 pub use traces::AccumulatingTraces;
+pub use trainer::{Learner, Trainer};

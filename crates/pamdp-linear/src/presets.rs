@@ -81,7 +81,10 @@ impl Preset {
     /// Checks every field once, and that the parts fit together.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.env.validate()?;
-        self.features.validate().map_err(|e| prefixed("features", e))?;
+        self.features.validate().map_err(|e| {
+            let field = e.field.strip_prefix("fourier.").unwrap_or(&e.field).to_owned();
+            prefixed("features", ParamError { field, ..e })
+        })?;
         self.policy.validate().map_err(|e| prefixed("policy", e))?;
         self.algorithm.validate()?;
         self.validate_episodes(self.episodes)
@@ -161,10 +164,7 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             name,
             "Goal, Sarsa(λ) with the parameters fixed at θ0 and α = 0.01·100/(100 + t), as the paper's code",
             Algorithm::FixedSarsa(FixedSarsaParams {
-                sarsa: SarsaParams {
-                    alpha: StepSize::Decaying { alpha0: 0.01, horizon: 100.0 },
-                    ..goal_sarsa(true)
-                },
+                sarsa: SarsaParams { alpha: StepSize::Decaying { alpha0: 0.01, horizon: 100.0 }, ..goal_sarsa(true) },
                 exploration: Temperature::constant(1.0),
             }),
         ),

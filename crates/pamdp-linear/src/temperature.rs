@@ -27,10 +27,16 @@ impl Temperature {
     /// Checks the fields; `field` names this schedule in errors.
     pub fn validate(&self, field: &str) -> Result<(), ParamError> {
         if !(self.start.is_finite() && self.start >= 0.0) {
-            return Err(ParamError::new(format!("{field}.start"), format!("must be finite and ≥ 0, got {}", self.start)));
+            return Err(ParamError::new(
+                format!("{field}.start"),
+                format!("must be finite and ≥ 0, got {}", self.start),
+            ));
         }
         if !(self.cooling > 0.0 && self.cooling <= 1.0) {
-            return Err(ParamError::new(format!("{field}.cooling"), format!("must lie in (0, 1], got {}", self.cooling)));
+            return Err(ParamError::new(
+                format!("{field}.cooling"),
+                format!("must lie in (0, 1], got {}", self.cooling),
+            ));
         }
         Ok(())
     }

@@ -17,7 +17,7 @@ use crate::qpamdp::QPamdp;
 #[derive(Debug, Clone)]
 pub enum Learner {
     /// Q-PAMDP(k).
-    Qpamdp(QPamdp),
+    Qpamdp(Box<QPamdp>),
     /// Direct eNAC.
     DirectEnac(DirectEnac),
     /// Fixed-parameter Sarsa(λ).
@@ -38,7 +38,7 @@ impl Trainer {
         preset.validate()?;
         let agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)?;
         let learner = match preset.algorithm {
-            Algorithm::Qpamdp(p) => Learner::Qpamdp(QPamdp::new(p, &agent)),
+            Algorithm::Qpamdp(p) => Learner::Qpamdp(Box::new(QPamdp::new(p, &agent))),
             Algorithm::DirectEnac(p) => Learner::DirectEnac(DirectEnac::new(p, &agent)),
             Algorithm::FixedSarsa(p) => Learner::FixedSarsa(FixedSarsa::new(p, &agent)),
         };
