@@ -3,7 +3,7 @@
 //! [`SarsaLambda::update`] from the recorded φ, actions, rewards and frames: every TD error,
 //! every α in force (adaptive bounds included), the weights after the first steps and at the end.
 
-use pamdp_linear::{AlphaBound, LinearQ, SarsaLambda, SarsaParams, StepSize, Transition};
+use pamdp_linear::{AlphaBound, FourierBasis, LinearQ, SarsaLambda, SarsaParams, StepSize, Transition};
 use serde_json::Value;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/golden/learners/");
@@ -52,7 +52,20 @@ fn params(codebase: &str, domain: &str) -> SarsaParams {
     }
 }
 
-fn replay(codebase: &str, domain: &str, ep: usize) -> f64 {
+/// The basis of the code base, to compute φ from the recorded states ourselves.
+fn basis(codebase: &str, domain: &str) -> FourierBasis {
+    let spec = match (codebase, domain) {
+        ("orig", "goal") => pamdp_linear::q_features::goal_orig(),
+        ("mpdqn", "goal") => pamdp_linear::q_features::goal_mpdqn(),
+        ("orig", "platform") => pamdp_linear::q_features::platform_orig(),
+        _ => pamdp_linear::q_features::platform_mpdqn(),
+    };
+    FourierBasis::new(spec).unwrap()
+}
+
+/// Replays one file; with `our_phi`, φ comes from our basis applied to the recorded states
+/// (and is checked against the recorded φ) instead of from the file.
+fn replay(codebase: &str, domain: &str, ep: usize, our_phi: bool) -> f64 {
     let name = format!("sarsa_{codebase}_{domain}_ep{ep}.json");
     let file = load(&name);
     let nu = floats(&load(&format!("fourier_{codebase}_{domain}.json"))["nu"]);
@@ -76,11 +89,23 @@ fn replay(codebase: &str, domain: &str, ep: usize) -> f64 {
         assert!(close(mine, reference), "{name} {what}: mine {mine}, reference {reference}");
         worst = worst.max((mine - reference).abs() / reference.abs().max(1.0));
     };
+    let mut fourier = basis(codebase, domain);
+    let mut features = |state: &Value, recorded: Vec<f64>| -> Vec<f64> {
+        if !our_phi {
+            return recorded;
+        }
+        let mut phi = vec![0.0; fourier.len()];
+        fourier.eval(&floats(state), &mut phi);
+        for (j, (m, r)) in phi.iter().zip(&recorded).enumerate() {
+            assert!(close(*m, *r), "{name}: φ[{j}] of {state}: mine {m}, reference {r}");
+        }
+        phi
+    };
     for (i, step) in steps.iter().enumerate() {
-        let phi = floats(&step["phi"]);
+        let phi = features(&step["s"], floats(&step["phi"]));
         let phi_next = match steps.get(i + 1) {
-            Some(next) => floats(&next["phi"]),
-            None => floats(&step["phi_next"]),
+            Some(next) => features(&next["s"], floats(&next["phi"])),
+            None => features(&step["s_next"], floats(&step["phi_next"])),
         };
         let t = Transition {
             phi: &phi,
@@ -118,15 +143,24 @@ fn replay(codebase: &str, domain: &str, ep: usize) -> f64 {
     worst
 }
 
-#[test]
-fn every_recorded_sarsa_episode_is_reproduced() {
+fn replay_all(our_phi: bool) -> f64 {
     let mut worst = 0.0f64;
     for codebase in ["orig", "mpdqn"] {
         for domain in ["goal", "platform"] {
             for ep in 0..4 {
-                worst = worst.max(replay(codebase, domain, ep));
+                worst = worst.max(replay(codebase, domain, ep, our_phi));
             }
         }
     }
-    eprintln!("largest relative deviation over the 16 episodes: {worst:e}");
+    worst
+}
+
+#[test]
+fn every_recorded_sarsa_episode_is_reproduced_from_the_recorded_features() {
+    eprintln!("largest relative deviation over the 16 episodes: {:e}", replay_all(false));
+}
+
+#[test]
+fn every_recorded_sarsa_episode_is_reproduced_from_our_own_features() {
+    eprintln!("largest relative deviation over the 16 episodes: {:e}", replay_all(true));
 }
