@@ -28,11 +28,11 @@ fn random_batch(n_theta: usize, baseline: BaselineFeatures, seed: u64) -> EnacBa
 }
 
 fn natural_gradient(c: &mut Criterion) {
-    let mut group = c.benchmark_group("enac natural_gradient, N = 50");
+    let mut group = c.benchmark_group("enac/natural_gradient-50-rollouts");
     let sizes = [
-        ("Goal Q-PAMDP, 14 + 3 columns", 14, BaselineFeatures::GoalPlayerY),
-        ("Platform Q-PAMDP, 30 + 1 columns", 30, BaselineFeatures::Constant),
-        ("Goal direct eNAC, 3·1057 + 14 + 3 columns", 3 * 1057 + 14, BaselineFeatures::GoalPlayerY),
+        ("goal-qpamdp-17-columns", 14, BaselineFeatures::GoalPlayerY),
+        ("platform-qpamdp-31-columns", 30, BaselineFeatures::Constant),
+        ("goal-direct-enac-3188-columns", 3 * 1057 + 14, BaselineFeatures::GoalPlayerY),
     ];
     for (name, n_theta, baseline) in sizes {
         let batch = random_batch(n_theta, baseline, 3);
@@ -43,13 +43,13 @@ fn natural_gradient(c: &mut Criterion) {
 }
 
 fn softmax_select(c: &mut Criterion) {
-    let mut group = c.benchmark_group("softmax select, 3 actions");
+    let mut group = c.benchmark_group("softmax/select-3-actions");
     let q = [0.4, 1.3, -0.2];
     let mut probs = [0.0; 3];
     for (name, rule, tau) in [
-        ("orig, τ = 1", SoftmaxRule::Orig, 1.0),
-        ("mpdqn, τ = 1", SoftmaxRule::Mpdqn, 1.0),
-        ("mpdqn greedy", SoftmaxRule::Mpdqn, 0.0),
+        ("orig-tau-1", SoftmaxRule::Orig, 1.0),
+        ("mpdqn-tau-1", SoftmaxRule::Mpdqn, 1.0),
+        ("mpdqn-greedy", SoftmaxRule::Mpdqn, 0.0),
     ] {
         let mut rng = rng_from_seed(9);
         group.bench_function(name, |b| b.iter(|| select(rule, black_box(&q), tau, &mut probs, &mut rng)));

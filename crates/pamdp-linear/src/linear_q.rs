@@ -69,6 +69,22 @@ pub fn dot(x: &[f64], y: &[f64]) -> f64 {
     (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
 }
 
+/// `Σ_i x_i (y_i s_i)`, summed in four interleaved lanes like [`dot`].
+pub fn dot_scaled(x: &[f64], y: &[f64], s: &[f64]) -> f64 {
+    debug_assert!(x.len() == y.len() && y.len() == s.len());
+    let mut lanes = [0.0; 4];
+    let (xc, xr) = x.as_chunks::<4>();
+    let (yc, yr) = y.as_chunks::<4>();
+    let (sc, sr) = s.as_chunks::<4>();
+    for ((a, b), c) in xc.iter().zip(yc).zip(sc) {
+        for k in 0..4 {
+            lanes[k] += a[k] * (b[k] * c[k]);
+        }
+    }
+    let tail: f64 = xr.iter().zip(yr).zip(sr).map(|((a, b), c)| a * (b * c)).sum();
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,6 +98,15 @@ mod tests {
         assert_eq!(out, [9.0, -0.5]);
         assert_eq!(q.num_actions(), 2);
         assert_eq!(q.weights(1), &[-1.0, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn dot_scaled_weights_every_term() {
+        for n in 0..11 {
+            let x: Vec<f64> = (0..n).map(|i| i as f64 + 1.0).collect();
+            let expected: f64 = x.iter().map(|v| v * (v * 0.5)).sum();
+            assert_eq!(dot_scaled(&x, &x, &vec![0.5; n]), expected, "n = {n}");
+        }
     }
 
     #[test]

@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
-use crate::linear_q::{LinearQ, dot};
+use crate::linear_q::{LinearQ, dot, dot_scaled};
 use crate::traces::AccumulatingTraces;
 
 /// The step size α of the weight update (§4.3).
@@ -220,12 +220,9 @@ impl SarsaLambda {
         let beta = match form {
             AlphaBound::Orig => self.params.gamma * dot(e_next, t.phi_next) - dot(e_a, t.phi),
             AlphaBound::Mpdqn => {
-                let scaled = |e: &[f64], phi: &[f64]| -> f64 {
-                    e.iter().zip(phi).zip(&self.inv_nu).map(|((e, p), inv)| e * (p * inv)).sum()
-                };
-                let mut beta = -scaled(e_a, t.phi);
+                let mut beta = -dot_scaled(e_a, t.phi, &self.inv_nu);
                 if !t.terminal {
-                    beta += discount * scaled(e_next, t.phi_next);
+                    beta += discount * dot_scaled(e_next, t.phi_next, &self.inv_nu);
                 }
                 beta
             }
