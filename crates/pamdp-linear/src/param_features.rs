@@ -7,8 +7,7 @@
 //! Platform MPDQN the 9-d gym observation (already scaled).
 
 use pamdp_domains::goal::constants::{GOAL_HALF_WIDTH, GOAL_LINE_X, GOAL_WIDTH};
-use pamdp_domains::platform::constants::{GAP1, GAP2, WIDTH1, WIDTH2, WIDTH3};
-use pamdp_domains::platform::{GYM_OBS_DIM, OBS_SCALE, OBS_SHIFT, ORIGINAL_OBS_DIM, PLATFORMS};
+use pamdp_domains::platform::{GYM_OBS_DIM, OBS_SCALE, OBS_SHIFT, ORIGINAL_OBS_DIM, platform_features};
 use serde::{Deserialize, Serialize};
 
 use crate::gaussian::{ActionPolicySpec, GaussianSpec, NoiseConstant, ScoreForm};
@@ -129,23 +128,11 @@ pub fn keeper_projection(state: &[f64]) -> f64 {
     g.clamp(-GOAL_HALF_WIDTH, GOAL_WIDTH)
 }
 
-/// The raw platform features (w1, w2, gap, pos, dh) of the platform the player is over, selected
-/// by its x (§6.2). `dh` is 0: the final domain's platforms all have the same height.
-fn raw_platform_features(x: f64) -> [f64; PLATFORM_FEATURES] {
-    if x < PLATFORMS[1].pos.x {
-        [WIDTH1, WIDTH2, GAP1, PLATFORMS[0].pos.x, 0.0]
-    } else if x < PLATFORMS[2].pos.x {
-        [WIDTH2, WIDTH3, GAP2, PLATFORMS[1].pos.x, 0.0]
-    } else {
-        [WIDTH3, 0.0, 0.0, PLATFORMS[2].pos.x, 0.0]
-    }
-}
-
 /// ORIG's 5 platform features: the raw integers divided by (275, 275, 235, 1035, 1) with Python 2
 /// integer division (floor), e.g. platform 1 → (0, 1, 0, 0, 0).
 fn orig_platform_features(x: f64) -> [f64; PLATFORM_FEATURES] {
     let scale = &OBS_SCALE[ORIGINAL_OBS_DIM..];
-    let mut out = raw_platform_features(x);
+    let mut out = platform_features(x);
     for (v, s) in out.iter_mut().zip(scale) {
         *v = (*v / s).floor();
     }

@@ -154,7 +154,7 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             name,
             "Goal, direct eNAC policy search over (ω, θ) with a softmax on the Fourier features (τ = 1)",
             Algorithm::DirectEnac(DirectEnacParams {
-                enac: goal_enac(),
+                enac: EnacParams::goal(),
                 baseline: BaselineFeatures::GoalPlayerY,
                 temperature: 1.0,
                 budget_rule: BudgetRule::Exact,
@@ -179,7 +179,7 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             softmax: SoftmaxRule::Mpdqn,
             algorithm: Algorithm::Qpamdp(QPamdpParams {
                 sarsa: goal_sarsa(false),
-                enac: goal_enac(),
+                enac: EnacParams::goal(),
                 baseline: BaselineFeatures::GoalPlayerY,
                 schedule: QPamdpSchedule { init_episodes: 4000, updates_per_cycle: 1000, relearn_episodes: 2000 },
                 exploration: QPamdpExploration {
@@ -207,7 +207,7 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             name,
             "Platform, direct eNAC policy search over (ω, θ) with a softmax on the Fourier features (τ = 0.01)",
             Algorithm::DirectEnac(DirectEnacParams {
-                enac: platform_enac(),
+                enac: EnacParams::platform(),
                 baseline: BaselineFeatures::Constant,
                 temperature: 0.01,
                 budget_rule: BudgetRule::Exact,
@@ -233,7 +233,7 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             softmax: SoftmaxRule::Mpdqn,
             algorithm: Algorithm::Qpamdp(QPamdpParams {
                 sarsa: platform_sarsa(AlphaBound::Mpdqn),
-                enac: platform_enac(),
+                enac: EnacParams::platform(),
                 baseline: BaselineFeatures::Constant,
                 schedule: QPamdpSchedule { init_episodes: 10_000, updates_per_cycle: 180, relearn_episodes: 1000 },
                 exploration: QPamdpExploration {
@@ -314,21 +314,11 @@ fn platform_sarsa(bound: AlphaBound) -> SarsaParams {
     }
 }
 
-/// Goal's eNAC: 50 rollouts, β = 0.1, normalised (§5).
-fn goal_enac() -> EnacParams {
-    EnacParams { rollouts: 50, step_size: 0.1, normalise: true, rcond: 1e-15 }
-}
-
-/// Platform's eNAC: 50 rollouts, β = 1.0, not normalised (§5).
-fn platform_enac() -> EnacParams {
-    EnacParams { rollouts: 50, step_size: 1.0, normalise: false, rcond: 1e-15 }
-}
-
 /// ORIG Goal's Q-PAMDP: softmax τ = 1 in every phase, eNAC rollouts included (§4.6, §11.13).
 fn goal_qpamdp_orig(schedule: QPamdpSchedule) -> Algorithm {
     Algorithm::Qpamdp(QPamdpParams {
         sarsa: goal_sarsa(true),
-        enac: goal_enac(),
+        enac: EnacParams::goal(),
         baseline: BaselineFeatures::GoalPlayerY,
         schedule,
         exploration: QPamdpExploration {
@@ -345,7 +335,7 @@ fn goal_qpamdp_orig(schedule: QPamdpSchedule) -> Algorithm {
 fn platform_qpamdp_orig(relearn_episodes: u64, relearn_cooling: f64, updates_per_cycle: u64) -> Algorithm {
     Algorithm::Qpamdp(QPamdpParams {
         sarsa: platform_sarsa(AlphaBound::Orig),
-        enac: platform_enac(),
+        enac: EnacParams::platform(),
         baseline: BaselineFeatures::Constant,
         schedule: QPamdpSchedule { init_episodes: 10_000, updates_per_cycle, relearn_episodes },
         exploration: QPamdpExploration {

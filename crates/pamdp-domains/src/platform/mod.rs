@@ -20,7 +20,7 @@ mod state;
 mod world;
 
 pub use env::{HOP, LEAP, PlatformEnv, PlatformOutcome, RUN, platform_action_space};
-pub use observation::{GYM_OBS_DIM, OBS_SCALE, OBS_SHIFT, ORIGINAL_OBS_DIM};
+pub use observation::{GYM_OBS_DIM, OBS_SCALE, OBS_SHIFT, ORIGINAL_OBS_DIM, platform_features};
 pub use params::PlatformParams;
 pub use state::{Enemy, PlatformState, STATE_DIM, STATE_FIELDS};
 pub use world::{PLATFORMS, Platform, RIGHT_BOUND};
