@@ -69,7 +69,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         }
     }
     println!("\nReturns: Goal +50 for a goal, minus the ball's distance to the goal otherwise;");
-    println!("Platform, the fraction of the level covered. Reproducing the paper's learning");
-    println!("results is the subject of later releases; see README.md.");
+    println!("Platform, the fraction of the level covered. To train the paper's learners, see");
+    println!("`pamdp presets` and `pamdp train --preset NAME` (README.md).");
     Ok(ExitCode::SUCCESS)
 }
