@@ -17,7 +17,8 @@ pub struct EnvSpec {
     /// The reference it follows: `original` for the ORIG presets, `gym-port` for MPDQN's.
     pub variant: Variant,
     /// Platform only: the decision limit after which an episode is truncated (`algorithms.md`
-    /// §9.2: the gym port's 200; absent for the original code, which has none — §11.16).
+    /// §9.2: the gym port's 200; the original code has none — §11.16 — and its presets set a
+    /// 10 000-decision guard; absent: no limit).
     /// Goal's episodes end at its own built-in 100th decision, so it must be absent there.
     #[serde(default)]
     pub max_steps: Option<u32>,

@@ -277,11 +277,16 @@ fn goal_orig(name: &str, description: &str, algorithm: Algorithm) -> Preset {
     }
 }
 
+/// The decision limit of the ORIG Platform presets. The original code has none (§11.16) and its
+/// episodes last about 10 decisions; this guard, which no such episode comes near, only keeps a
+/// degenerate policy (running with dx ≈ 0 on the last, enemy-free platform) from hanging a run.
+pub const ORIG_PLATFORM_GUARD: u32 = 10_000;
+
 fn platform_orig(name: &str, description: &str, algorithm: Algorithm) -> Preset {
     Preset {
         name: name.into(),
         description: description.into(),
-        env: EnvSpec { domain: Domain::Platform, variant: Variant::Original, max_steps: None },
+        env: EnvSpec { domain: Domain::Platform, variant: Variant::Original, max_steps: Some(ORIG_PLATFORM_GUARD) },
         features: q_features::platform_orig(),
         policy: platform_policy(ParamFeatures::PlatformOrig),
         softmax: SoftmaxRule::Orig,

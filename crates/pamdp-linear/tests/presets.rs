@@ -113,7 +113,8 @@ fn platform_tables_of_section_10_2() {
     for name in ["platform-qpamdp1-orig", "platform-qpamdp-inf-orig", "platform-enac-orig", "platform-fixed-sarsa-orig"]
     {
         let p = preset(name);
-        assert_eq!((p.env.domain, p.env.variant, p.env.max_steps), (Domain::Platform, Variant::Original, None));
+        let guard = Some(presets::ORIG_PLATFORM_GUARD);
+        assert_eq!((p.env.domain, p.env.variant, p.env.max_steps), (Domain::Platform, Variant::Original, guard));
         assert_eq!(FourierBasis::new(p.features.clone()).unwrap().len(), 171);
         assert_eq!(p.features.nu, NuForm::PiNorm);
     }
