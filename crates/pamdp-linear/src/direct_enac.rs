@@ -10,9 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
 use crate::budget::BudgetRule;
-use crate::enac::{BaselineFeatures, EnacBatch, EnacParams, apply_step};
-use crate::episode::{Ctx, Gradient, natural_gradient, rollout_episode};
+use crate::enac::{BaselineFeatures, EnacParams, apply_step};
+use crate::episode::{Ctx, EnacBuffers, Gradient};
 use crate::error::{LearnError, ParamError};
+use crate::temperature::Temperature;
 
 /// The baseline's parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -47,10 +48,7 @@ impl DirectEnacParams {
 #[derive(Debug, Clone)]
 pub struct DirectEnac {
     params: DirectEnacParams,
-    batch: EnacBatch,
-    g: Vec<f64>,
-    s0: Vec<f64>,
-    w: Vec<f64>,
+    enac: EnacBuffers,
     joint: Vec<f64>,
 }
 
@@ -58,14 +56,7 @@ impl DirectEnac {
     /// A learner for `agent`; `params` must have been validated.
     pub fn new(params: DirectEnacParams, agent: &LinearAgent) -> Self {
         let n = agent.omega.omega().len() + agent.policy.theta().len();
-        Self {
-            params,
-            batch: EnacBatch::new(n, params.baseline, params.enac.rollouts),
-            g: vec![0.0; n],
-            s0: vec![0.0; agent.buf.obs.len()],
-            w: vec![0.0; n],
-            joint: vec![0.0; n],
-        }
+        Self { params, enac: EnacBuffers::new(n, params.baseline, params.enac.rollouts, agent), joint: vec![0.0; n] }
     }
 
     /// The parameters.
@@ -80,20 +71,14 @@ impl DirectEnac {
     }
 
     fn update(&mut self, agent: &mut LinearAgent, ctx: &mut Ctx<'_>) -> Result<bool, LearnError> {
-        let tau = self.params.temperature;
-        self.batch.clear();
-        for _ in 0..self.params.enac.rollouts {
-            if !ctx.budget.may_start() {
-                return Ok(false);
-            }
-            let ret = rollout_episode(agent, tau, Gradient::Joint, &mut self.g, &mut self.s0, ctx)?;
-            self.batch.push(&self.g, &self.s0, ret);
+        let temperature = Temperature::constant(self.params.temperature);
+        if !self.enac.estimate(agent, temperature, Gradient::Joint, &self.params.enac, ctx)? {
+            return Ok(false);
         }
-        natural_gradient(&self.batch, &self.params.enac, &mut self.w, ctx)?;
         let n_omega = agent.omega.omega().len();
         self.joint[..n_omega].copy_from_slice(agent.omega.omega());
         self.joint[n_omega..].copy_from_slice(agent.policy.theta());
-        apply_step(&mut self.joint, &self.w, &self.params.enac);
+        apply_step(&mut self.joint, &self.enac.w, &self.params.enac);
         agent.omega.omega_mut().copy_from_slice(&self.joint[..n_omega]);
         agent.policy.theta_mut().copy_from_slice(&self.joint[n_omega..]);
         Ok(true)

@@ -9,9 +9,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
 use crate::budget::Budget;
+use crate::enac::{BaselineFeatures, EnacBatch, EnacParams};
 use crate::error::LearnError;
 use crate::sarsa_lambda::{SarsaLambda, Transition};
 use crate::softmax;
+use crate::temperature::Temperature;
 
 /// Which part of an algorithm a training episode belonged to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -252,7 +254,7 @@ pub(crate) fn sarsa_phase(
     sarsa: &mut SarsaLambda,
     sarsa_episodes: &mut u64,
     n: u64,
-    temperature: crate::Temperature,
+    temperature: Temperature,
     phase: Phase,
     ctx: &mut Ctx<'_>,
 ) -> Result<bool, LearnError> {
@@ -271,20 +273,55 @@ pub(crate) fn sarsa_phase(
     Ok(true)
 }
 
-/// The natural gradient `w` of a full eNAC batch, with errors naming the batch's last episode.
-pub(crate) fn natural_gradient(
-    batch: &crate::enac::EnacBatch,
-    params: &crate::enac::EnacParams,
-    w: &mut [f64],
-    ctx: &Ctx<'_>,
-) -> Result<(), LearnError> {
-    let episode = ctx.budget.used().saturating_sub(1);
-    batch
-        .natural_gradient(params.rcond, w)
-        .map_err(|e| LearnError::LeastSquares { episode, message: e.to_string() })?;
-    if w.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(LearnError::NonFinite { episode, what: "eNAC natural gradient" })
+/// The buffers of one eNAC update (§5): the batch of rollouts, one rollout's summed gradient and
+/// start state, and the natural gradient `w`. Allocated once per learner.
+#[derive(Debug, Clone)]
+pub(crate) struct EnacBuffers {
+    batch: EnacBatch,
+    g: Vec<f64>,
+    s0: Vec<f64>,
+    pub(crate) w: Vec<f64>,
+}
+
+impl EnacBuffers {
+    /// Buffers for a gradient of length `n`, with the agent's observation length for s0.
+    pub(crate) fn new(n: usize, baseline: BaselineFeatures, rollouts: usize, agent: &LinearAgent) -> Self {
+        Self {
+            batch: EnacBatch::new(n, baseline, rollouts),
+            g: vec![0.0; n],
+            s0: vec![0.0; agent.buf.obs.len()],
+            w: vec![0.0; n],
+        }
+    }
+
+    /// Runs `params.rollouts` rollouts (τ from `temperature`, reset here and cooled after each)
+    /// and solves for `w`. `Ok(false)`: the budget cut the batch short, `w` is not updated.
+    pub(crate) fn estimate(
+        &mut self,
+        agent: &mut LinearAgent,
+        temperature: Temperature,
+        gradient: Gradient,
+        params: &EnacParams,
+        ctx: &mut Ctx<'_>,
+    ) -> Result<bool, LearnError> {
+        let mut tau = temperature.start;
+        self.batch.clear();
+        for _ in 0..params.rollouts {
+            if !ctx.budget.may_start() {
+                return Ok(false);
+            }
+            let ret = rollout_episode(agent, tau, gradient, &mut self.g, &mut self.s0, ctx)?;
+            self.batch.push(&self.g, &self.s0, ret);
+            tau *= temperature.cooling;
+        }
+        let episode = ctx.budget.used() - 1;
+        self.batch
+            .natural_gradient(params.rcond, &mut self.w)
+            .map_err(|e| LearnError::LeastSquares { episode, message: e.to_string() })?;
+        if self.w.iter().all(|v| v.is_finite()) {
+            Ok(true)
+        } else {
+            Err(LearnError::NonFinite { episode, what: "eNAC natural gradient" })
+        }
     }
 }

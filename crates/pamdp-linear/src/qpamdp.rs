@@ -12,9 +12,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
 use crate::budget::BudgetRule;
-use crate::enac::{BaselineFeatures, EnacBatch, EnacParams, apply_step};
-use crate::episode::natural_gradient;
-use crate::episode::{Ctx, Gradient, Phase, rollout_episode, sarsa_phase};
+use crate::enac::{BaselineFeatures, EnacParams, apply_step};
+use crate::episode::{Ctx, EnacBuffers, Gradient, Phase, sarsa_phase};
 use crate::error::{LearnError, ParamError};
 use crate::sarsa_lambda::{SarsaLambda, SarsaParams};
 use crate::temperature::Temperature;
@@ -90,10 +89,7 @@ pub struct QPamdp {
     params: QPamdpParams,
     sarsa: SarsaLambda,
     sarsa_episodes: u64,
-    batch: EnacBatch,
-    g: Vec<f64>,
-    s0: Vec<f64>,
-    w: Vec<f64>,
+    enac: EnacBuffers,
 }
 
 impl QPamdp {
@@ -104,10 +100,7 @@ impl QPamdp {
             params,
             sarsa: SarsaLambda::new(params.sarsa, agent.num_actions(), agent.basis.nu()),
             sarsa_episodes: 0,
-            batch: EnacBatch::new(n_theta, params.baseline, params.enac.rollouts),
-            g: vec![0.0; n_theta],
-            s0: vec![0.0; agent.buf.obs.len()],
-            w: vec![0.0; n_theta],
+            enac: EnacBuffers::new(n_theta, params.baseline, params.enac.rollouts, agent),
         }
     }
 
@@ -152,19 +145,11 @@ impl QPamdp {
 
     /// One eNAC update of θ from N_roll rollouts; `false` if the budget cut the batch short.
     fn p_update(&mut self, agent: &mut LinearAgent, ctx: &mut Ctx<'_>) -> Result<bool, LearnError> {
-        let temperature = self.params.exploration.rollout;
-        let mut tau = temperature.start;
-        self.batch.clear();
-        for _ in 0..self.params.enac.rollouts {
-            if !ctx.budget.may_start() {
-                return Ok(false);
-            }
-            let ret = rollout_episode(agent, tau, Gradient::Theta, &mut self.g, &mut self.s0, ctx)?;
-            self.batch.push(&self.g, &self.s0, ret);
-            tau *= temperature.cooling;
+        let p = &self.params;
+        if !self.enac.estimate(agent, p.exploration.rollout, Gradient::Theta, &p.enac, ctx)? {
+            return Ok(false);
         }
-        natural_gradient(&self.batch, &self.params.enac, &mut self.w, ctx)?;
-        apply_step(agent.policy.theta_mut(), &self.w, &self.params.enac);
+        apply_step(agent.policy.theta_mut(), &self.enac.w, &p.enac);
         Ok(true)
     }
 }
