@@ -183,3 +183,60 @@ impl LinearAgent {
         &self.buf.action
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use pamdp_core::seed::rng_from_seed;
+
+    use super::*;
+    use crate::presets;
+
+    fn agent(name: &str) -> (LinearAgent, Box<dyn Env + Send>) {
+        let p = presets::by_name(name).unwrap();
+        let agent = LinearAgent::new(p.features.clone(), p.policy.clone(), p.softmax).unwrap();
+        (agent, p.env.build(1))
+    }
+
+    #[test]
+    fn the_initial_greedy_action_is_the_first_with_the_mean_parameters() {
+        let (mut agent, mut env) = agent("platform-qpamdp-mpdqn");
+        agent.check_env(env.as_ref()).unwrap();
+        let obs = env.reset(None).to_vec();
+        // ω = 0: all scores tie, so the greedy action is action 0 (run) with θ0's bias 3.
+        let action = agent.act_greedy(&obs);
+        assert_eq!((action.index, action.params.as_slice()), (0, &[3.0][..]));
+    }
+
+    #[test]
+    fn greedy_follows_the_largest_score() {
+        let (mut agent, mut env) = agent("goal-qpamdp1-orig");
+        let obs = env.reset(None).to_vec();
+        let n = agent.basis().len();
+        agent.omega_mut().omega_mut()[2 * n] = 1.0; // the constant feature of action 2
+        let action = agent.act_greedy(&obs).clone();
+        assert_eq!(action.index, 2);
+        assert_eq!(action.params, [-6.01], "shoot-goal 2's θ0 with g = 0 at the start");
+    }
+
+    #[test]
+    fn sampled_actions_fit_the_action_space_and_repeat_for_a_seed() {
+        let (mut agent, mut env) = agent("goal-qpamdp-mpdqn");
+        let obs = env.reset(None).to_vec();
+        let draw = |agent: &mut LinearAgent, seed| {
+            let mut rng = rng_from_seed(seed);
+            (0..50).map(|_| agent.act(&obs, 1.0, &mut rng).clone()).collect::<Vec<_>>()
+        };
+        let a = draw(&mut agent, 3);
+        assert_eq!(a, draw(&mut agent, 3));
+        assert_ne!(a, draw(&mut agent, 4));
+        assert!(a.iter().all(|x| env.action_space().check(x).is_ok()));
+        assert!((0..3).all(|b| a.iter().any(|x| x.index == b)), "τ = 1 with ω = 0 is uniform over the actions");
+    }
+
+    #[test]
+    fn a_mismatched_environment_is_named() {
+        let (agent, _) = agent("goal-qpamdp1-orig");
+        let platform = presets::by_name("platform-qpamdp1-orig").unwrap().env.build(0);
+        assert!(agent.check_env(platform.as_ref()).is_err());
+    }
+}
