@@ -67,15 +67,16 @@ pub struct Ctx<'a> {
     pub rng: &'a mut Rng,
     /// The episode budget and the count so far.
     pub budget: Budget,
-    /// Receives every training episode.
-    pub sink: &'a mut dyn FnMut(&EpisodeRecord),
+    /// Receives every training episode, with the agent as it is after the episode (e.g. for
+    /// greedy evaluations during training).
+    pub sink: &'a mut dyn FnMut(&EpisodeRecord, &LinearAgent),
 }
 
 impl Ctx<'_> {
-    fn finish(&mut self, phase: Phase, ret: f64, decisions: u32, frames: u64) {
+    fn finish(&mut self, agent: &LinearAgent, phase: Phase, ret: f64, decisions: u32, frames: u64) {
         let success = self.env.outcome().is_some_and(|o| o.success);
         let record = EpisodeRecord { episode: self.budget.used(), phase, ret, success, decisions, frames };
-        (self.sink)(&record);
+        (self.sink)(&record, agent);
         self.budget.count_one();
     }
 }
@@ -138,7 +139,7 @@ pub(crate) fn sarsa_episode(
         mem::swap(&mut agent.buf.phi, &mut agent.buf.phi_next);
         a = a_next;
     }
-    ctx.finish(phase, ret, decisions, frames);
+    ctx.finish(agent, phase, ret, decisions, frames);
     Ok(())
 }
 
@@ -199,7 +200,7 @@ pub(crate) fn rollout_episode(
     if !g.iter().all(|v| v.is_finite()) {
         return Err(LearnError::NonFinite { episode: ctx.budget.used(), what: "log-policy gradient" });
     }
-    ctx.finish(Phase::Enac, ret, decisions, frames);
+    ctx.finish(agent, Phase::Enac, ret, decisions, frames);
     Ok(ret)
 }
 

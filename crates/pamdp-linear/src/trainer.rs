@@ -67,14 +67,15 @@ impl Trainer {
 
     /// Runs the algorithm's schedule from its start for a budget of `episodes` training
     /// episodes on `env` (reset with `reset(None)`, so seed it beforehand), drawing exploration
-    /// from `rng`, and hands every training episode to `sink`. Returns the number of training
+    /// from `rng`, and hands every training episode to `sink`, with the agent as it is after
+    /// that episode. Returns the number of training
     /// episodes run (more than `episodes` only under [`BudgetRule::Overshoot`]).
     pub fn train(
         &mut self,
         env: &mut dyn Env,
         episodes: u64,
         rng: &mut Rng,
-        sink: &mut dyn FnMut(&EpisodeRecord),
+        sink: &mut dyn FnMut(&EpisodeRecord, &LinearAgent),
     ) -> Result<u64, LearnError> {
         self.preset.validate_episodes(episodes)?;
         self.agent.check_env(env)?;

@@ -22,7 +22,7 @@ fn before_and_after(name: &str, episodes: u64, seed: u64) -> (f64, f64) {
     let before = metric(&mut trainer);
     let mut env = preset.env.build(seed);
     let mut rng = rng_from_seed(seed + 1);
-    trainer.train(env.as_mut(), episodes, &mut rng, &mut |_| {}).unwrap();
+    trainer.train(env.as_mut(), episodes, &mut rng, &mut |_, _| {}).unwrap();
     let after = metric(&mut trainer);
     eprintln!("{name}: {before:.3} → {after:.3} after {episodes} episodes");
     (before, after)
@@ -79,7 +79,7 @@ fn platform_enac_orig_learns() {
     let mut env = preset.env.build(derive_seed(0, "env", 0));
     let mut rng = rng_from_seed(derive_seed(0, "agent", 0));
     let mut returns = Vec::new();
-    trainer.train(env.as_mut(), 3000, &mut rng, &mut |r| returns.push(r.ret)).unwrap();
+    trainer.train(env.as_mut(), 3000, &mut rng, &mut |r, _| returns.push(r.ret)).unwrap();
     let mean = |r: &[f64]| r.iter().sum::<f64>() / r.len() as f64;
     let (first, last) = (mean(&returns[..500]), mean(&returns[2500..]));
     eprintln!("platform-enac-orig: training return {first:.3} in the first 500 episodes, {last:.3} in the last 500");

@@ -22,7 +22,7 @@ fn allocations(name: &str, episodes: u64) -> (u64, u64) {
     let mut enac_episodes = 0;
     let before = dhat::HeapStats::get().total_blocks;
     trainer
-        .train(env.as_mut(), episodes, &mut rng, &mut |r| {
+        .train(env.as_mut(), episodes, &mut rng, &mut |r, _| {
             enac_episodes += u64::from(r.phase == pamdp_linear::Phase::Enac)
         })
         .unwrap();

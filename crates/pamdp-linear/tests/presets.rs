@@ -204,7 +204,7 @@ fn a_schedule_longer_than_the_budget_is_refused() {
     p.validate_episodes(4050).unwrap();
     let mut trainer = Trainer::new(p.clone()).unwrap();
     let mut env = p.env.build(0);
-    let err = trainer.train(env.as_mut(), 10, &mut rng_from_seed(0), &mut |_| {}).unwrap_err();
+    let err = trainer.train(env.as_mut(), 10, &mut rng_from_seed(0), &mut |_, _| {}).unwrap_err();
     assert!(matches!(err, LearnError::Param(ref e) if e.field == "episodes"), "{err}");
 }
 
@@ -219,7 +219,7 @@ fn a_mismatched_environment_is_refused() {
     let p = preset("goal-qpamdp1-orig");
     let mut trainer = Trainer::new(p).unwrap();
     let mut platform = preset("platform-qpamdp1-orig").env.build(0);
-    let err = trainer.train(platform.as_mut(), 20_000, &mut rng_from_seed(0), &mut |_| {}).unwrap_err();
+    let err = trainer.train(platform.as_mut(), 20_000, &mut rng_from_seed(0), &mut |_, _| {}).unwrap_err();
     assert!(matches!(err, LearnError::Param(_) | LearnError::ObservationLength { .. }), "{err}");
 }
 
@@ -231,7 +231,7 @@ fn a_diverging_run_stops_with_an_error_naming_the_episode() {
     let mut trainer = Trainer::new(p.clone()).unwrap();
     let mut env = p.env.build(0);
     let mut seen = 0;
-    let err = trainer.train(env.as_mut(), 1000, &mut rng_from_seed(0), &mut |_| seen += 1).unwrap_err();
+    let err = trainer.train(env.as_mut(), 1000, &mut rng_from_seed(0), &mut |_, _| seen += 1).unwrap_err();
     match err {
         LearnError::NonFinite { episode, what } => {
             assert_eq!(episode, seen, "the episode that failed is the one after the last reported");
@@ -249,7 +249,7 @@ fn the_same_seed_gives_bit_identical_episodes() {
         let mut trainer = Trainer::new(p.clone()).unwrap();
         let mut env = p.env.build(seed);
         let mut out = Vec::new();
-        trainer.train(env.as_mut(), 10_200, &mut rng_from_seed(seed + 1), &mut |r| out.push(*r)).unwrap();
+        trainer.train(env.as_mut(), 10_200, &mut rng_from_seed(seed + 1), &mut |r, _| out.push(*r)).unwrap();
         (out, trainer.agent().policy().theta().to_vec())
     };
     let (a, theta_a) = run(3);

@@ -10,7 +10,7 @@ fn phases(preset: Preset, episodes: u64) -> (Vec<(Phase, u64)>, Trainer) {
     let mut env = preset.env.build(7);
     let mut rng = rng_from_seed(8);
     let mut records: Vec<EpisodeRecord> = Vec::new();
-    let ran = trainer.train(env.as_mut(), episodes, &mut rng, &mut |r| records.push(*r)).unwrap();
+    let ran = trainer.train(env.as_mut(), episodes, &mut rng, &mut |r, _| records.push(*r)).unwrap();
     assert_eq!(ran, records.len() as u64);
     assert!(records.iter().enumerate().all(|(i, r)| r.episode == i as u64), "episodes are numbered in order");
     let mut runs: Vec<(Phase, u64)> = Vec::new();

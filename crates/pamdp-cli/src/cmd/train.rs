@@ -51,7 +51,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let mut rng = rng_from_seed(derive_seed(args.seed, "agent", 0));
     let mut records: Vec<EpisodeRecord> = Vec::with_capacity(usize::try_from(episodes).unwrap_or(0) + 64);
     let start = Instant::now();
-    let ran = trainer.train(env.as_mut(), episodes, &mut rng, &mut |r| records.push(*r))?;
+    let ran = trainer.train(env.as_mut(), episodes, &mut rng, &mut |r, _| records.push(*r))?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
         write_csv(path, domain, &records).with_context(|| format!("writing {}", path.display()))?;
