@@ -26,6 +26,16 @@ enum Command {
     Presets(cmd::presets::Args),
     /// Train one agent from a preset (one run, one thread) and write its learning curve.
     Train(cmd::train::Args),
+    /// Reproduce the paper: every experiment of configs/paper/, its figures and report.md.
+    Reproduce(cmd::reproduce::Args),
+    /// Run an experiment config: its independent runs in parallel, into a results directory.
+    Run(cmd::run::Args),
+    /// Merge the results directories of an experiment's shards into one.
+    Merge(cmd::merge::Args),
+    /// Draw learning curves (PNG and SVG) of results directories.
+    Plot(cmd::plot::Args),
+    /// Print an experiment config fully resolved (preset and overrides applied, defaults filled).
+    CheckConfig(cmd::check_config::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +46,11 @@ fn main() -> ExitCode {
         Command::BenchEnv(args) => cmd::bench_env::run(&args),
         Command::Presets(args) => cmd::presets::run(&args),
         Command::Train(args) => cmd::train::run(&args),
+        Command::Reproduce(args) => cmd::reproduce::run(&args),
+        Command::Run(args) => cmd::run::run(&args),
+        Command::Merge(args) => cmd::merge::run(&args),
+        Command::Plot(args) => cmd::plot::run(&args),
+        Command::CheckConfig(args) => cmd::check_config::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,319 @@
+//! Experiment configs as data (TOML): which preset, with which overrides, how many runs, how many
+//! episodes, the evaluation schedule and the master seed. Parsed strictly (unknown keys are
+//! errors) and validated once into a [`ResolvedConfig`].
+
+use std::path::Path;
+
+use pamdp_domains::{Domain, Variant};
+use pamdp_linear::Preset;
+use pamdp_linear::presets;
+use serde::{Deserialize, Serialize};
+
+use crate::error::ExperimentError;
+
+/// An experiment config file, as written.
+///
+/// ```toml
+/// name = "goal-qpamdp1"            # the results' name
+/// label = "Q-PAMDP(1)"             # the method's name in figures and the report
+/// preset = "goal-qpamdp1-orig"     # a built-in preset (`pamdp presets`)
+/// domain = "goal"                  # optional: checked against the preset
+/// variant = "original"             # optional: checked against the preset
+/// runs = 20
+/// episodes = 20000                 # optional: the preset's default
+/// seed = 1                         # the master seed
+///
+/// [evaluation]                     # greedy evaluations (τ = 0, Σ = 0) on a separate env
+/// every = 2000                     # every N training episodes (0: only at the end)
+/// episodes = 100                   # episodes per evaluation
+///
+/// [summary]
+/// window = 1000                    # the sliding-window mean's width
+///
+/// [overrides]                      # any preset field, by its path
+/// algorithm.schedule.relearn_episodes = 25
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentConfig {
+    /// The experiment's name (its results directory under `reproduce`).
+    pub name: String,
+    /// The method's name in figures and tables (default: the name).
+    #[serde(default)]
+    pub label: Option<String>,
+    /// The built-in preset the learner starts from.
+    pub preset: String,
+    /// The domain, if given: must be the preset's.
+    #[serde(default)]
+    pub domain: Option<Domain>,
+    /// The variant, if given: must be the preset's (after overrides).
+    #[serde(default)]
+    pub variant: Option<Variant>,
+    /// The number of independent runs.
+    pub runs: usize,
+    /// Training episodes per run (default: the preset's).
+    #[serde(default)]
+    pub episodes: Option<u64>,
+    /// The master seed (default 0).
+    #[serde(default)]
+    pub seed: u64,
+    /// The greedy-evaluation schedule.
+    #[serde(default)]
+    pub evaluation: EvaluationConfig,
+    /// The summary's settings.
+    #[serde(default)]
+    pub summary: SummaryConfig,
+    /// Changes to the preset, as a table of its fields (`algorithm.sarsa.lambda = 0.2`).
+    #[serde(default)]
+    pub overrides: toml::Table,
+}
+
+/// When and how long the greedy policy is evaluated (MP-DQN's protocol, `algorithms.md` §9.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvaluationConfig {
+    /// Evaluate after every `every` training episodes (0: only after training); always also at
+    /// the end (default 2000).
+    #[serde(default = "EvaluationConfig::default_every")]
+    pub every: u64,
+    /// Episodes per evaluation (default 100, MP-DQN's Q-PAMDP scripts).
+    #[serde(default = "EvaluationConfig::default_episodes")]
+    pub episodes: u64,
+}
+
+impl EvaluationConfig {
+    fn default_every() -> u64 {
+        2000
+    }
+
+    fn default_episodes() -> u64 {
+        100
+    }
+}
+
+impl Default for EvaluationConfig {
+    fn default() -> Self {
+        Self { every: Self::default_every(), episodes: Self::default_episodes() }
+    }
+}
+
+/// How the learning curves are summarised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SummaryConfig {
+    /// The sliding-window mean's width in episodes (default 1000).
+    #[serde(default = "SummaryConfig::default_window")]
+    pub window: usize,
+}
+
+impl SummaryConfig {
+    fn default_window() -> usize {
+        1000
+    }
+}
+
+impl Default for SummaryConfig {
+    fn default() -> Self {
+        Self { window: Self::default_window() }
+    }
+}
+
+/// Run-level settings given on the command line, which take precedence over the file's.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CliOverrides {
+    /// `--runs`.
+    pub runs: Option<usize>,
+    /// `--episodes`.
+    pub episodes: Option<u64>,
+    /// `--seed`.
+    pub seed: Option<u64>,
+}
+
+/// A config with everything resolved and checked: the complete preset (overrides applied) and
+/// every default filled in. It is what a results directory records and compares.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResolvedConfig {
+    /// The experiment's name.
+    pub name: String,
+    /// The method's name in figures and tables.
+    pub label: String,
+    /// The number of runs.
+    pub runs: usize,
+    /// Training episodes per run.
+    pub episodes: u64,
+    /// The master seed.
+    pub seed: u64,
+    /// The evaluation schedule.
+    pub evaluation: EvaluationConfig,
+    /// The summary settings.
+    pub summary: SummaryConfig,
+    /// The learner, complete.
+    pub preset: Preset,
+}
+
+impl ResolvedConfig {
+    /// Reads, resolves and validates the config file `path`.
+    pub fn load(path: &Path, cli: CliOverrides) -> Result<Self, ExperimentError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ExperimentError::io(path, e))?;
+        Self::from_toml(&text, path, cli)
+    }
+
+    /// Parses, resolves and validates a config given as TOML text; `path` names it in errors.
+    pub fn from_toml(text: &str, path: &Path, cli: CliOverrides) -> Result<Self, ExperimentError> {
+        let config: ExperimentConfig = toml::from_str(text).map_err(|e| config_error(path, e.to_string()))?;
+        config.resolve(path, cli)
+    }
+}
+
+impl ExperimentConfig {
+    /// Applies the overrides to the preset, fills the defaults and checks every value.
+    pub fn resolve(self, path: &Path, cli: CliOverrides) -> Result<ResolvedConfig, ExperimentError> {
+        let err = |message: String| config_error(path, message);
+        let base = presets::by_name(&self.preset).map_err(|e| err(format!("key `preset`: {e}")))?;
+        let preset = apply_overrides(base, &self.overrides).map_err(|m| err(format!("key `overrides.{m}")))?;
+        if let Some(domain) = self.domain.filter(|d| *d != preset.env.domain) {
+            return Err(err(format!(
+                "key `domain`: {domain} does not match preset `{}` ({})",
+                self.preset, preset.env.domain
+            )));
+        }
+        if let Some(variant) = self.variant.filter(|v| *v != preset.env.variant) {
+            return Err(err(format!("key `variant`: {variant} does not match the preset's {}", preset.env.variant)));
+        }
+        let runs = cli.runs.unwrap_or(self.runs);
+        if runs == 0 {
+            return Err(err("key `runs`: must be at least 1".into()));
+        }
+        if self.evaluation.episodes == 0 {
+            return Err(err("key `evaluation.episodes`: must be at least 1".into()));
+        }
+        if self.summary.window == 0 {
+            return Err(err("key `summary.window`: must be at least 1".into()));
+        }
+        let episodes = cli.episodes.or(self.episodes).unwrap_or(preset.episodes);
+        preset.validate().map_err(|e| err(format!("preset `{}` after overrides: {e}", self.preset)))?;
+        preset.validate_episodes(episodes).map_err(|e| err(format!("key `episodes`: {}", e.message)))?;
+        Ok(ResolvedConfig {
+            label: self.label.unwrap_or_else(|| self.name.clone()),
+            name: self.name,
+            runs,
+            episodes,
+            seed: cli.seed.unwrap_or(self.seed),
+            evaluation: self.evaluation,
+            summary: self.summary,
+            preset,
+        })
+    }
+}
+
+fn config_error(path: &Path, message: String) -> ExperimentError {
+    ExperimentError::Config { path: path.to_path_buf(), message: message.trim_end().to_owned() }
+}
+
+/// The preset with `overrides` merged into its fields; on error, the path of the offending key
+/// and the problem (`algorithm.sarsa.lamda`: unknown field …).
+fn apply_overrides(preset: Preset, overrides: &toml::Table) -> Result<Preset, String> {
+    if overrides.is_empty() {
+        return Ok(preset);
+    }
+    let mut value = serde_json::to_value(&preset).map_err(|e| format!("`: {e}"))?;
+    let patch = serde_json::to_value(overrides).map_err(|e| format!("`: {e}"))?;
+    if let Some(key) = unknown_key(&value, &patch, "") {
+        return Err(format!("{key}`: the preset has no such field"));
+    }
+    merge(&mut value, patch);
+    serde_path_to_error::deserialize(value).map_err(|e| format!("{}`: {}", e.path(), e.inner()))
+}
+
+/// The first key path of `patch` that `target` does not have, descending through tables.
+fn unknown_key(target: &serde_json::Value, patch: &serde_json::Value, prefix: &str) -> Option<String> {
+    let (serde_json::Value::Object(t), serde_json::Value::Object(p)) = (target, patch) else { return None };
+    p.iter().find_map(|(key, value)| {
+        let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
+        match t.get(key) {
+            None => Some(path),
+            Some(existing) => unknown_key(existing, value, &path),
+        }
+    })
+}
+
+/// Merges `patch` into `target`: tables recursively, every other value replaced.
+fn merge(target: &mut serde_json::Value, patch: serde_json::Value) {
+    match (target, patch) {
+        (serde_json::Value::Object(t), serde_json::Value::Object(p)) => {
+            for (key, value) in p {
+                match t.get_mut(&key) {
+                    Some(existing) => merge(existing, value),
+                    None => {
+                        t.insert(key, value);
+                    }
+                }
+            }
+        }
+        (target, patch) => *target = patch,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pamdp_linear::Algorithm;
+
+    fn resolve(text: &str) -> Result<ResolvedConfig, ExperimentError> {
+        ResolvedConfig::from_toml(text, Path::new("test.toml"), CliOverrides::default())
+    }
+
+    const BASE: &str = "name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nruns = 3\n";
+
+    #[test]
+    fn defaults_are_filled_in() {
+        let c = resolve(BASE).unwrap();
+        assert_eq!((c.label.as_str(), c.runs, c.episodes, c.seed), ("x", 3, 20_000, 0));
+        assert_eq!(c.evaluation, EvaluationConfig { every: 2000, episodes: 100 });
+        assert_eq!(c.summary.window, 1000);
+        assert_eq!(c.preset, presets::by_name("goal-qpamdp1-orig").unwrap());
+    }
+
+    #[test]
+    fn overrides_change_only_the_named_fields() {
+        let c = resolve(&format!("{BASE}[overrides]\nalgorithm.schedule.relearn_episodes = 25\n")).unwrap();
+        let Algorithm::Qpamdp(q) = c.preset.algorithm else { panic!() };
+        assert_eq!(q.schedule.relearn_episodes, 25);
+        assert_eq!(q.schedule.init_episodes, 2000);
+    }
+
+    #[test]
+    fn command_line_values_win() {
+        let cli = CliOverrides { runs: Some(2), episodes: Some(3000), seed: Some(9) };
+        let c = ResolvedConfig::from_toml(BASE, Path::new("t.toml"), cli).unwrap();
+        assert_eq!((c.runs, c.episodes, c.seed), (2, 3000, 9));
+    }
+
+    fn message(text: &str) -> String {
+        resolve(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn errors_name_the_file_the_key_and_the_problem() {
+        let typo = message(&BASE.replace("runs", "rusn"));
+        assert!(typo.starts_with("test.toml") && typo.contains("rusn"), "{typo}");
+        let wrong_type = message(&BASE.replace("runs = 3", "runs = \"three\""));
+        assert!(wrong_type.contains("runs") && wrong_type.contains("expected usize"), "{wrong_type}");
+        let preset = message(&BASE.replace("goal-qpamdp1-orig", "goal-qpamdp7"));
+        assert!(preset.contains("key `preset`") && preset.contains("goal-qpamdp7"), "{preset}");
+        let zero = message(&BASE.replace("runs = 3", "runs = 0"));
+        assert!(zero.contains("key `runs`"), "{zero}");
+        let override_typo = message(&format!("{BASE}[overrides]\nalgorithm.sarsa.lamda = 0.2\n"));
+        assert!(
+            override_typo.contains("overrides.algorithm.sarsa") && override_typo.contains("lamda"),
+            "{override_typo}"
+        );
+        let bad_value = message(&format!("{BASE}[overrides]\nalgorithm.sarsa.lambda = 2.0\n"));
+        assert!(bad_value.contains("algorithm.sarsa.lambda"), "{bad_value}");
+        let domain = message(&format!("domain = \"platform\"\n{BASE}"));
+        assert!(domain.contains("key `domain`"), "{domain}");
+        let short = message(&format!("{BASE}episodes = 100\n"));
+        assert!(short.contains("key `episodes`") && short.contains("2050"), "{short}");
+    }
+}

@@ -1,0 +1,262 @@
+//! A results directory: running an experiment's runs in parallel into it (resuming what an
+//! interruption left), summarising it, and merging shard directories.
+//!
+//! ```text
+//! DIR/manifest.json          resolved config, seeds, version, times
+//! DIR/runs/run-NNN.csv       one row per training episode
+//! DIR/eval/run-NNN.csv       the greedy evaluations of the run
+//! DIR/summary.csv            across-run mean ± s.e. of the cumulative and sliding-window means
+//! DIR/eval_summary.csv       across-run mean ± s.e. of the greedy evaluations
+//! ```
+//! Every file is written atomically, and a run counts as complete once its evaluation file
+//! exists (it is written after the episode file), so an interrupted experiment resumes by
+//! recomputing only the incomplete runs.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::config::ResolvedConfig;
+use crate::error::ExperimentError;
+use crate::manifest::{MANIFEST, Manifest};
+use crate::records::{read_episodes, read_evals, run_file_name, write_episodes, write_evals};
+use crate::runner::run_one;
+use crate::shard::Shard;
+use crate::summary::{summarise, summarise_evals, write_eval_summary, write_summary};
+
+/// The training summary's file name.
+pub const SUMMARY: &str = "summary.csv";
+/// The evaluation summary's file name.
+pub const EVAL_SUMMARY: &str = "eval_summary.csv";
+
+/// The episode file of run `run` in `dir`.
+pub fn episodes_path(dir: &Path, run: usize) -> PathBuf {
+    dir.join("runs").join(run_file_name(run))
+}
+
+/// The evaluation file of run `run` in `dir`.
+pub fn evals_path(dir: &Path, run: usize) -> PathBuf {
+    dir.join("eval").join(run_file_name(run))
+}
+
+/// Whether run `run` is complete in `dir`.
+pub fn is_complete(dir: &Path, run: usize) -> bool {
+    evals_path(dir, run).is_file() && episodes_path(dir, run).is_file()
+}
+
+/// How an experiment is run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunRequest {
+    /// Worker threads (runs in parallel).
+    pub jobs: usize,
+    /// The share of the runs to compute.
+    pub shard: Shard,
+    /// Replace results of a different config instead of refusing.
+    pub force: bool,
+}
+
+/// Receives progress reports; called from the worker threads.
+pub trait Progress: Sync {
+    /// The experiment starts: `pending` of its `total` runs are to be computed, each of
+    /// `episodes` training episodes.
+    fn begin(&self, name: &str, pending: usize, total: usize, episodes: u64);
+    /// Run `run` finished with `episodes` training episodes in `seconds`.
+    fn run_finished(&self, run: usize, episodes: u64, seconds: f64);
+    /// The experiment's runs are done.
+    fn end(&self);
+}
+
+/// Reports nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn begin(&self, _: &str, _: usize, _: usize, _: u64) {}
+    fn run_finished(&self, _: usize, _: u64, _: f64) {}
+    fn end(&self) {}
+}
+
+/// What [`run_experiment`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunReport {
+    /// The runs computed now.
+    pub computed: Vec<usize>,
+    /// The runs of the shard that were already complete.
+    pub skipped: Vec<usize>,
+    /// The complete runs in the directory afterwards (all shards).
+    pub complete: usize,
+    /// The experiment's runs.
+    pub total: usize,
+    /// This command's wall time in seconds.
+    pub seconds: f64,
+}
+
+/// Runs the shard's incomplete runs of `config` into `dir` on `request.jobs` threads, then
+/// writes the summaries over every complete run in `dir`.
+///
+/// A directory holding results of a different config (or files but no manifest) is refused
+/// unless `request.force`, which deletes those results first.
+pub fn run_experiment(
+    config: &ResolvedConfig,
+    dir: &Path,
+    request: &RunRequest,
+    progress: &dyn Progress,
+) -> Result<RunReport, ExperimentError> {
+    let start = Instant::now();
+    prepare(dir, config, request.force)?;
+    let mut manifest = Manifest::new(config, (request.shard != Shard::ALL).then_some(request.shard));
+    manifest.write(dir)?;
+    let (skipped, pending): (Vec<usize>, Vec<usize>) =
+        request.shard.runs(config.runs).partition(|&run| is_complete(dir, run));
+    progress.begin(&config.name, pending.len(), config.runs, config.episodes);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(request.jobs.max(1))
+        .build()
+        .map_err(|e| ExperimentError::Mismatch { path: dir.into(), message: format!("thread pool: {e}") })?;
+    pool.install(|| {
+        pending.par_iter().try_for_each(|&run| {
+            let out = run_one(config, run)?;
+            write_episodes(&episodes_path(dir, run), &out.episodes)?;
+            write_evals(&evals_path(dir, run), &out.evals)?;
+            progress.run_finished(run, out.episodes.len() as u64, out.seconds);
+            Ok::<(), ExperimentError>(())
+        })
+    })?;
+    progress.end();
+    let complete = summarise_dir(dir, config)?;
+    manifest.finish();
+    manifest.write(dir)?;
+    Ok(RunReport { computed: pending, skipped, complete, total: config.runs, seconds: start.elapsed().as_secs_f64() })
+}
+
+/// Checks that `dir` is empty, absent or holds results of `config`; with `force`, clears
+/// results of another config. Creates `dir/runs` and `dir/eval`.
+fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<(), ExperimentError> {
+    let mismatch = |message: String| ExperimentError::Mismatch { path: dir.to_path_buf(), message };
+    match Manifest::read(dir)? {
+        Some(existing) if existing.config == *config => {}
+        Some(existing) if !force => {
+            return Err(mismatch(format!(
+                "holds results of a different config (experiment `{}`, {} runs × {} episodes, seed {}); use another \
+                 --out or --force to replace them",
+                existing.config.name, existing.config.runs, existing.config.episodes, existing.config.seed
+            )));
+        }
+        None if has_entries(dir)? && !force => {
+            return Err(mismatch(format!("is not empty and has no {MANIFEST}; use another --out or --force")));
+        }
+        _ => clear(dir)?,
+    }
+    for sub in ["runs", "eval"] {
+        let path = dir.join(sub);
+        std::fs::create_dir_all(&path).map_err(|e| ExperimentError::io(path, e))?;
+    }
+    Ok(())
+}
+
+fn has_entries(dir: &Path) -> Result<bool, ExperimentError> {
+    match std::fs::read_dir(dir) {
+        Ok(mut entries) => Ok(entries.next().is_some()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
+        Err(e) => Err(ExperimentError::io(dir, e)),
+    }
+}
+
+/// Removes the results pamdp writes into `dir` (nothing else).
+fn clear(dir: &Path) -> Result<(), ExperimentError> {
+    for sub in ["runs", "eval"] {
+        let path = dir.join(sub);
+        if path.is_dir() {
+            std::fs::remove_dir_all(&path).map_err(|e| ExperimentError::io(path, e))?;
+        }
+    }
+    for file in [MANIFEST, SUMMARY, EVAL_SUMMARY] {
+        let path = dir.join(file);
+        if path.is_file() {
+            std::fs::remove_file(&path).map_err(|e| ExperimentError::io(path, e))?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes `summary.csv` and `eval_summary.csv` over the complete runs in `dir`, read back from
+/// their files (so the summary is the same however the runs were computed). Returns how many.
+pub fn summarise_dir(dir: &Path, config: &ResolvedConfig) -> Result<usize, ExperimentError> {
+    let metric = crate::records::Metric::for_domain(config.preset.env.domain);
+    let complete: Vec<usize> = (0..config.runs).filter(|&run| is_complete(dir, run)).collect();
+    let mut curves = Vec::with_capacity(complete.len());
+    let mut evals = Vec::with_capacity(complete.len());
+    for &run in &complete {
+        let rows = read_episodes(&episodes_path(dir, run))?;
+        curves.push(rows.iter().map(|r| r.metric(metric)).collect::<Vec<f64>>());
+        evals.push(read_evals(&evals_path(dir, run))?);
+    }
+    write_summary(&dir.join(SUMMARY), &summarise(&curves, config.summary.window))?;
+    write_eval_summary(&dir.join(EVAL_SUMMARY), &summarise_evals(&evals))?;
+    Ok(complete.len())
+}
+
+/// What [`merge`] did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MergeReport {
+    /// The complete runs in the merged directory.
+    pub complete: usize,
+    /// The experiment's runs.
+    pub total: usize,
+}
+
+/// Merges shard directories of one experiment into `out`: checks that their configs agree,
+/// copies every complete run (a run found in two shards must be byte-identical in both), writes
+/// the manifest and the summaries. The result equals an unsharded run's.
+pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport, ExperimentError> {
+    let first = shards.first().ok_or_else(|| ExperimentError::NoResults {
+        path: out.to_path_buf(),
+        message: "no shard directories given".into(),
+    })?;
+    let config = read_config(first)?;
+    for dir in &shards[1..] {
+        if read_config(dir)? != config {
+            return Err(ExperimentError::Mismatch {
+                path: dir.clone(),
+                message: format!("its config differs from {}'s; only shards of one experiment can be merged", first.display()),
+            });
+        }
+    }
+    prepare(out, &config, force)?;
+    let mut manifest = Manifest::new(&config, None);
+    manifest.merged_from = shards.iter().map(|d| d.display().to_string()).collect();
+    for dir in shards {
+        for run in (0..config.runs).filter(|&run| is_complete(dir, run)) {
+            copy_run_file(&episodes_path(dir, run), &episodes_path(out, run))?;
+            copy_run_file(&evals_path(dir, run), &evals_path(out, run))?;
+        }
+    }
+    let complete = summarise_dir(out, &config)?;
+    manifest.finish();
+    manifest.write(out)?;
+    Ok(MergeReport { complete, total: config.runs })
+}
+
+/// The resolved config recorded in `dir`'s manifest.
+pub fn read_config(dir: &Path) -> Result<ResolvedConfig, ExperimentError> {
+    Manifest::read(dir)?.map(|m| m.config).ok_or_else(|| ExperimentError::NoResults {
+        path: dir.to_path_buf(),
+        message: format!("no {MANIFEST}"),
+    })
+}
+
+fn copy_run_file(from: &Path, to: &Path) -> Result<(), ExperimentError> {
+    let bytes = std::fs::read(from).map_err(|e| ExperimentError::io(from, e))?;
+    if to.is_file() {
+        let existing = std::fs::read(to).map_err(|e| ExperimentError::io(to, e))?;
+        if existing != bytes {
+            return Err(ExperimentError::Mismatch {
+                path: from.to_path_buf(),
+                message: format!("differs from {} for the same run", to.display()),
+            });
+        }
+        return Ok(());
+    }
+    crate::records::write_atomically(to, |w| w.write_all(&bytes))
+}
