@@ -4,5 +4,7 @@
 //! outputs, the statistics of the paper's learning curves, plots and the reproduction report.
 
 mod error;
+pub mod records;
+pub mod summary;
 
 pub use error::ExperimentError;
