@@ -4,5 +4,6 @@
 //! outputs, the statistics of the paper's learning curves, plots and the reproduction report.
 
 mod error;
+pub mod plot;
 
 pub use error::ExperimentError;
