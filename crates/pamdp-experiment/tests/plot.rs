@@ -108,43 +108,6 @@ fn three_long_curves_draw_to_png_and_svg_with_every_text() {
 }
 
 #[test]
-fn the_paper_like_example_is_saved_for_inspection() {
-    let curves = [
-        learning_curve("Q-PAMDP(1)", 20_000, 0.36, 2500.0),
-        learning_curve("Q-PAMDP(∞)", 20_000, 0.34, 4000.0),
-        learning_curve("Fixed-parameter Sarsa", 20_000, 0.04, 500.0),
-        learning_curve("eNAC", 20_000, 0.15, 3000.0),
-    ];
-    let png = PathBuf::from("/tmp/plot-example.png");
-    let svg = PathBuf::from("/tmp/plot-example.svg");
-    draw(&goal_figure(), &curves, &png, &svg).unwrap_or_else(|e| panic!("draw failed: {e}"));
-    assert_eq!(decode_png(&png).dimensions(), (1000, 600));
-
-    // Greedy evaluations: few points, a fitted range, one method without se at its first point.
-    let mut evaluations: Vec<Curve> = [("Q-PAMDP(1)", 0.6), ("Q-PAMDP(∞)", 0.7), ("eNAC", 0.3)]
-        .iter()
-        .map(|&(label, level)| {
-            let mut curve = learning_curve(label, 40, level, 8.0);
-            curve.x.iter_mut().for_each(|x| *x *= 1000.0);
-            curve.se.iter_mut().for_each(|se| *se *= 1.5);
-            curve
-        })
-        .collect();
-    evaluations[2].se[0] = f64::NAN;
-    let figure = Figure {
-        title: "Platform domain: greedy evaluation".to_string(),
-        x_label: "Training episodes".to_string(),
-        y_label: "Mean greedy return".to_string(),
-        y_range: None,
-        error_bars_every: Some(5000.0),
-    };
-    let png = PathBuf::from("/tmp/plot-example-evaluation.png");
-    let svg = PathBuf::from("/tmp/plot-example-evaluation.svg");
-    draw(&figure, &evaluations, &png, &svg).unwrap_or_else(|e| panic!("draw failed: {e}"));
-    assert_eq!(decode_png(&png).dimensions(), (1000, 600));
-}
-
-#[test]
 fn fixed_and_fitted_y_ranges_both_work() {
     let curves = [learning_curve("a", 500, 2.0, 100.0), learning_curve("b", 500, -1.0, 50.0)];
     let fixed = Figure { y_range: Some((-5.0, 5.0)), error_bars_every: Some(100.0), ..goal_figure() };

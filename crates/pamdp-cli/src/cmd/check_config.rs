@@ -16,6 +16,6 @@ pub struct Args {
 /// Prints the resolved config as TOML.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let config = ResolvedConfig::load(&args.config, CliOverrides::default())?;
-    print!("{}", toml::to_string_pretty(&config)?);
+    print!("{}", toml::to_string(&config)?);
     Ok(ExitCode::SUCCESS)
 }
