@@ -219,7 +219,10 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport,
         if read_config(dir)? != config {
             return Err(ExperimentError::Mismatch {
                 path: dir.clone(),
-                message: format!("its config differs from {}'s; only shards of one experiment can be merged", first.display()),
+                message: format!(
+                    "its config differs from {}'s; only shards of one experiment can be merged",
+                    first.display()
+                ),
             });
         }
     }
@@ -240,10 +243,9 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport,
 
 /// The resolved config recorded in `dir`'s manifest.
 pub fn read_config(dir: &Path) -> Result<ResolvedConfig, ExperimentError> {
-    Manifest::read(dir)?.map(|m| m.config).ok_or_else(|| ExperimentError::NoResults {
-        path: dir.to_path_buf(),
-        message: format!("no {MANIFEST}"),
-    })
+    Manifest::read(dir)?
+        .map(|m| m.config)
+        .ok_or_else(|| ExperimentError::NoResults { path: dir.to_path_buf(), message: format!("no {MANIFEST}") })
 }
 
 fn copy_run_file(from: &Path, to: &Path) -> Result<(), ExperimentError> {

@@ -86,10 +86,15 @@ pub fn figure(domain: Domain, metric: PlotMetric, title: Option<&str>) -> Figure
         Domain::Platform => ("Platform", "fraction of the distance", 0.8, 5000.0),
     };
     let (what, y_label, y_range, error_bars_every) = match metric {
-        PlotMetric::Cumulative => {
-            ("cumulative mean over training episodes", format!("{quantity} (cumulative mean)"), Some((0.0, y_max)), Some(bars))
+        PlotMetric::Cumulative => (
+            "cumulative mean over training episodes",
+            format!("{quantity} (cumulative mean)"),
+            Some((0.0, y_max)),
+            Some(bars),
+        ),
+        PlotMetric::Window => {
+            ("sliding-window mean", format!("{quantity} (window mean)"), Some((0.0, 1.0)), Some(bars))
         }
-        PlotMetric::Window => ("sliding-window mean", format!("{quantity} (window mean)"), Some((0.0, 1.0)), Some(bars)),
         PlotMetric::GreedyReturn => ("greedy policy (τ = 0, Σ = 0)", "greedy mean return".to_owned(), None, None),
         PlotMetric::GreedySuccess => {
             ("greedy policy (τ = 0, Σ = 0)", format!("greedy {}", success_name(domain)), Some((0.0, 1.0)), None)
@@ -125,7 +130,10 @@ pub fn draw_metric(
     if let Some(other) = curves.iter().find(|c| c.domain != first.domain) {
         return Err(ExperimentError::Mismatch {
             path: stem.to_path_buf(),
-            message: format!("`{}` is a {} experiment and `{}` a {} one", first.label, first.domain, other.label, other.domain),
+            message: format!(
+                "`{}` is a {} experiment and `{}` a {} one",
+                first.label, first.domain, other.label, other.domain
+            ),
         });
     }
     let png = stem.with_extension("png");
@@ -138,7 +146,11 @@ pub fn draw_metric(
 /// The reproduction's figures of one domain in `out`: `<domain>.png/.svg` (the paper's
 /// cumulative-mean figure) and `<domain>-greedy.png/.svg` (greedy evaluations: Goal's goal
 /// probability, Platform's return).
-pub fn draw_domain_figures(domain: Domain, curves: &[MethodCurves], out: &Path) -> Result<Vec<PathBuf>, ExperimentError> {
+pub fn draw_domain_figures(
+    domain: Domain,
+    curves: &[MethodCurves],
+    out: &Path,
+) -> Result<Vec<PathBuf>, ExperimentError> {
     let greedy = match domain {
         Domain::Goal => PlotMetric::GreedySuccess,
         Domain::Platform => PlotMetric::GreedyReturn,

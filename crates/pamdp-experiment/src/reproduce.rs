@@ -99,7 +99,8 @@ pub fn reproduce(request: &ReproduceRequest, progress: &dyn Progress) -> Result<
         results.push(ExperimentResult { config, dir, published: paper.published, run });
     }
     for domain in Domain::ALL {
-        let of_domain: Vec<&ExperimentResult> = results.iter().filter(|r| r.config.preset.env.domain == domain).collect();
+        let of_domain: Vec<&ExperimentResult> =
+            results.iter().filter(|r| r.config.preset.env.domain == domain).collect();
         let curves = load_curves(&of_domain)?;
         draw_domain_figures(domain, &curves, &request.out)?;
     }

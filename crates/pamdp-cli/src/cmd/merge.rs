@@ -25,7 +25,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let report = merge(&args.out, &args.shards, args.force)?;
     println!("{}: {}/{} runs complete", args.out.display(), report.complete, report.total);
     if report.complete < report.total {
-        eprintln!("warning: {} runs are missing; run the missing shards and merge again", report.total - report.complete);
+        eprintln!(
+            "warning: {} runs are missing; run the missing shards and merge again",
+            report.total - report.complete
+        );
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -57,7 +57,8 @@ impl State {
 
     fn line(&self) -> String {
         let elapsed = self.start.elapsed().as_secs_f64();
-        let eta = if self.done == 0 { f64::NAN } else { elapsed / self.done as f64 * (self.pending - self.done) as f64 };
+        let eta =
+            if self.done == 0 { f64::NAN } else { elapsed / self.done as f64 * (self.pending - self.done) as f64 };
         format!(
             "{}: {}/{} runs, {:.0} episodes/s, {:.0} s elapsed, ETA {:.0} s",
             self.name,

@@ -34,7 +34,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if args.quick {
         command.push_str(" --quick");
     }
-    let request = ReproduceRequest { out, quick: args.quick, jobs: args.jobs.unwrap_or_else(default_jobs), force: args.force, command };
+    let request = ReproduceRequest {
+        out,
+        quick: args.quick,
+        jobs: args.jobs.unwrap_or_else(default_jobs),
+        force: args.force,
+        command,
+    };
     let report = reproduce(&request, &Reporter::stderr())?;
     println!("{}", report.display());
     Ok(ExitCode::SUCCESS)

@@ -46,7 +46,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let cli = CliOverrides { runs: args.runs, episodes: args.episodes, seed: args.seed };
     let config = ResolvedConfig::load(&args.config, cli)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&config.name));
-    let request = RunRequest { jobs: args.jobs.unwrap_or_else(default_jobs), shard: args.shard.unwrap_or(Shard::ALL), force: args.force };
+    let request = RunRequest {
+        jobs: args.jobs.unwrap_or_else(default_jobs),
+        shard: args.shard.unwrap_or(Shard::ALL),
+        force: args.force,
+    };
     let report = run_experiment(&config, &out, &request, &Reporter::stderr())?;
     println!(
         "{}: {} runs computed, {} already complete; {}/{} runs complete in {} ({:.1} s)",

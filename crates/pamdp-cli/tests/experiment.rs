@@ -1,0 +1,131 @@
+//! `pamdp check-config`, `run`, `merge`, `plot` and `reproduce --quick` end to end.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn pamdp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pamdp")).args(args).output().expect("the pamdp binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn paper_config(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper").join(name)
+}
+
+fn ok(out: &Output) -> String {
+    assert!(out.status.success(), "{}{}", text(&out.stdout), text(&out.stderr));
+    text(&out.stdout)
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn assert_figure(stem: &Path) {
+    let png = image::open(stem.with_extension("png")).expect("the PNG decodes");
+    assert_eq!((png.width(), png.height()), (1000, 600));
+    let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
+    roxmltree::Document::parse(&svg).expect("the SVG parses");
+}
+
+#[test]
+fn check_config_prints_the_resolved_config() {
+    let stdout = ok(&pamdp(&["check-config", path(&paper_config("platform-qpamdp1.toml"))]));
+    for expected in [
+        "name = \"platform-qpamdp1\"",
+        "runs = 20",
+        "episodes = 100000",
+        "[preset.algorithm.schedule]",
+        "relearn_episodes = 10",
+    ] {
+        assert!(stdout.contains(expected), "{expected} missing:\n{stdout}");
+    }
+}
+
+#[test]
+fn config_errors_name_the_file_the_key_and_the_problem() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("bad.toml");
+    for (body, expected) in [
+        ("name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nrusn = 2\n", "unknown field `rusn`"),
+        ("name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nruns = \"two\"\n", "runs"),
+        ("name = \"x\"\npreset = \"goal-qpamdp9\"\nruns = 2\n", "unknown preset `goal-qpamdp9`"),
+        ("name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nruns = 0\n", "key `runs`: must be at least 1"),
+    ] {
+        std::fs::write(&file, body).unwrap();
+        for command in ["check-config", "run"] {
+            let out = pamdp(&[command, path(&file)]);
+            assert_eq!(out.status.code(), Some(2), "{command} {body}");
+            let stderr = text(&out.stderr);
+            assert!(stderr.contains("bad.toml") && stderr.contains(expected), "{command}: {stderr}");
+        }
+    }
+}
+
+#[test]
+fn run_shard_merge_and_plot() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = paper_config("goal-fixed-sarsa.toml");
+    let common = ["--runs", "3", "--episodes", "400", "--jobs", "2"];
+    let whole = tmp.path().join("whole");
+    let stdout = ok(&pamdp(&[&["run", path(&config), "--out", path(&whole)][..], &common].concat()));
+    assert!(stdout.contains("3/3 runs complete"), "{stdout}");
+    let rerun = ok(&pamdp(&[&["run", path(&config), "--out", path(&whole)][..], &common].concat()));
+    assert!(rerun.contains("0 runs computed, 3 already complete"), "{rerun}");
+
+    let mut shards = Vec::new();
+    for i in 0..2 {
+        let dir = tmp.path().join(format!("s{i}"));
+        let shard = format!("{i}/2");
+        ok(&pamdp(&[&["run", path(&config), "--out", path(&dir), "--shard", &shard][..], &common].concat()));
+        shards.push(dir);
+    }
+    let merged = tmp.path().join("merged");
+    let stdout = ok(&pamdp(&["merge", "--out", path(&merged), path(&shards[0]), path(&shards[1])]));
+    assert!(stdout.contains("3/3 runs complete"), "{stdout}");
+    for file in ["summary.csv", "eval_summary.csv", "runs/run-001.csv"] {
+        assert_eq!(std::fs::read(whole.join(file)).unwrap(), std::fs::read(merged.join(file)).unwrap(), "{file}");
+    }
+
+    let stem = tmp.path().join("curves");
+    let stdout = ok(&pamdp(&["plot", path(&whole), path(&merged), "--out", path(&stem)]));
+    assert!(stdout.contains("curves.png") && stdout.contains("curves.svg"), "{stdout}");
+    assert_figure(&stem);
+    ok(&pamdp(&["plot", path(&whole), "--metric", "greedy-success"]));
+    assert_figure(&whole.join("greedy-success"));
+
+    let out = pamdp(&["plot", path(tmp.path())]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("no manifest.json"), "{}", text(&out.stderr));
+    let out = pamdp(&["run", path(&paper_config("goal-enac.toml")), "--out", path(&whole), "--episodes", "400"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("different config"), "{}", text(&out.stderr));
+}
+
+#[test]
+fn reproduce_quick_writes_both_figures_and_the_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("paper");
+    let stdout = ok(&pamdp(&["reproduce", "--quick", "--out", path(&out)]));
+    assert!(stdout.trim_end().ends_with("report.md"), "{stdout}");
+    for stem in ["goal", "platform", "goal-greedy", "platform-greedy"] {
+        assert_figure(&out.join(stem));
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for expected in [
+        "## Goal",
+        "## Platform",
+        "Q-PAMDP(1)",
+        "Q-PAMDP(∞)",
+        "eNAC",
+        "Fixed-parameter Sarsa",
+        "35 %",
+        "65 %",
+        "quick version",
+    ] {
+        assert!(report.contains(expected), "{expected} missing from the report:\n{report}");
+    }
+}

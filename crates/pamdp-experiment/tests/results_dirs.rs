@@ -1,0 +1,143 @@
+//! Results directories: byte-identical whatever `--jobs` or `--shard`, merged shards equal an
+//! unsharded run, an interrupted experiment resumes to the same outputs, and results of another
+//! config are never overwritten silently.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use pamdp_experiment::{
+    CliOverrides, ExperimentError, NoProgress, ResolvedConfig, RunRequest, Shard, merge, run_experiment,
+};
+
+/// A small Q-PAMDP experiment: 4 runs of 2150 Goal episodes (Sarsa, eNAC updates and re-learn
+/// phases), greedy evaluations every 500 episodes.
+fn config() -> ResolvedConfig {
+    let text = r#"
+        name = "small"
+        preset = "goal-qpamdp1-orig"
+        runs = 4
+        episodes = 2150
+        seed = 11
+        [evaluation]
+        every = 500
+        episodes = 10
+    "#;
+    ResolvedConfig::from_toml(text, Path::new("small.toml"), CliOverrides::default()).unwrap()
+}
+
+fn request(jobs: usize, shard: Shard) -> RunRequest {
+    RunRequest { jobs, shard, force: false }
+}
+
+/// Every result file of `dir` (not the manifest, whose times differ), by relative path.
+fn results(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut files = BTreeMap::new();
+    for sub in ["runs", "eval"] {
+        for entry in std::fs::read_dir(dir.join(sub)).unwrap() {
+            let path = entry.unwrap().path();
+            files.insert(path.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
+        }
+    }
+    for file in ["summary.csv", "eval_summary.csv"] {
+        files.insert(PathBuf::from(file), std::fs::read(dir.join(file)).unwrap());
+    }
+    files
+}
+
+#[test]
+fn results_do_not_depend_on_jobs_or_shards() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = config();
+    let one = tmp.path().join("jobs1");
+    let two = tmp.path().join("jobs2");
+    let report = run_experiment(&config, &one, &request(1, Shard::ALL), &NoProgress).unwrap();
+    assert_eq!((report.computed.len(), report.complete), (4, 4));
+    run_experiment(&config, &two, &request(2, Shard::ALL), &NoProgress).unwrap();
+    let expected = results(&one);
+    assert_eq!(expected.len(), 4 + 4 + 2);
+    assert_eq!(results(&two), expected, "--jobs 1 and --jobs 2 differ");
+
+    let shards: Vec<PathBuf> = (0..2).map(|i| tmp.path().join(format!("shard{i}"))).collect();
+    for (i, dir) in shards.iter().enumerate() {
+        let report = run_experiment(&config, dir, &request(2, Shard { index: i, count: 2 }), &NoProgress).unwrap();
+        assert_eq!(report.computed, if i == 0 { vec![0, 2] } else { vec![1, 3] });
+    }
+    let merged = tmp.path().join("merged");
+    let report = merge(&merged, &shards, false).unwrap();
+    assert_eq!((report.complete, report.total), (4, 4));
+    assert_eq!(results(&merged), expected, "merged shards differ from the unsharded run");
+}
+
+#[test]
+fn an_interrupted_experiment_resumes_to_the_same_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = config();
+    let whole = tmp.path().join("whole");
+    run_experiment(&config, &whole, &request(2, Shard::ALL), &NoProgress).unwrap();
+
+    // Interrupted: runs 0 and 2 finished, run 1 had written its episodes but not its evaluations,
+    // and a temporary file of run 3 was left behind.
+    let resumed = tmp.path().join("resumed");
+    run_experiment(&config, &resumed, &request(1, Shard { index: 0, count: 2 }), &NoProgress).unwrap();
+    std::fs::copy(whole.join("runs/run-001.csv"), resumed.join("runs/run-001.csv")).unwrap();
+    std::fs::write(resumed.join("runs/run-003.csv.tmp"), "episode,phase,ret").unwrap();
+    let report = run_experiment(&config, &resumed, &request(2, Shard::ALL), &NoProgress).unwrap();
+    assert_eq!(report.skipped, vec![0, 2]);
+    assert_eq!(report.computed, vec![1, 3]);
+    let mut got = results(&resumed);
+    got.retain(|path, _| !path.to_string_lossy().ends_with(".tmp"));
+    assert_eq!(got, results(&whole));
+}
+
+#[test]
+fn results_of_another_config_are_refused_unless_forced() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("out");
+    let config = config();
+    run_experiment(&config, &dir, &request(2, Shard::ALL), &NoProgress).unwrap();
+    let before = results(&dir);
+    let other = ResolvedConfig { seed: 12, ..config.clone() };
+    let err = run_experiment(&other, &dir, &request(2, Shard::ALL), &NoProgress).unwrap_err();
+    assert!(matches!(err, ExperimentError::Mismatch { .. }), "{err}");
+    assert!(err.to_string().contains("different config") && err.to_string().contains("--force"), "{err}");
+    assert_eq!(results(&dir), before, "refused results stay as they were");
+    let forced =
+        run_experiment(&other, &dir, &RunRequest { force: true, ..request(2, Shard::ALL) }, &NoProgress).unwrap();
+    assert_eq!(forced.computed.len(), 4);
+    assert_ne!(results(&dir), before);
+
+    let stray = tmp.path().join("stray");
+    std::fs::create_dir_all(&stray).unwrap();
+    std::fs::write(stray.join("notes.txt"), "mine").unwrap();
+    let err = run_experiment(&config, &stray, &request(1, Shard::ALL), &NoProgress).unwrap_err();
+    assert!(err.to_string().contains("no manifest.json"), "{err}");
+}
+
+#[test]
+fn shards_of_different_experiments_are_not_merged() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("a");
+    let b = tmp.path().join("b");
+    let config = config();
+    run_experiment(&config, &a, &request(1, Shard { index: 0, count: 2 }), &NoProgress).unwrap();
+    let other = ResolvedConfig { episodes: 2200, ..config };
+    run_experiment(&other, &b, &request(1, Shard { index: 1, count: 2 }), &NoProgress).unwrap();
+    let err = merge(&tmp.path().join("m"), &[a, b.clone()], false).unwrap_err();
+    assert!(matches!(&err, ExperimentError::Mismatch { path, .. } if *path == b), "{err}");
+    let err = merge(&tmp.path().join("m2"), &[tmp.path().join("nothing")], false).unwrap_err();
+    assert!(err.to_string().contains("no manifest.json"), "{err}");
+}
+
+#[test]
+fn a_damaged_run_file_is_reported_with_its_path_and_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("out");
+    let config = config();
+    run_experiment(&config, &dir, &request(2, Shard::ALL), &NoProgress).unwrap();
+    let path = dir.join("runs/run-002.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, &text[..text.len() - 7]).unwrap();
+    let err = run_experiment(&config, &dir, &request(2, Shard::ALL), &NoProgress).unwrap_err();
+    let message = err.to_string();
+    assert!(message.contains("run-002.csv") && message.contains("line"), "{message}");
+}
