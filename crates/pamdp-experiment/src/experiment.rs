@@ -90,6 +90,8 @@ pub struct RunReport {
     pub total: usize,
     /// This command's wall time in seconds.
     pub seconds: f64,
+    /// The wall time spent on this directory's runs over every command that ran or resumed it.
+    pub total_seconds: f64,
 }
 
 /// Runs the shard's incomplete runs of `config` into `dir` on `request.jobs` threads, then
@@ -104,8 +106,9 @@ pub fn run_experiment(
     progress: &dyn Progress,
 ) -> Result<RunReport, ExperimentError> {
     let start = Instant::now();
-    prepare(dir, config, request.force)?;
+    let earlier_seconds = prepare(dir, config, request.force)?;
     let mut manifest = Manifest::new(config, (request.shard != Shard::ALL).then_some(request.shard));
+    manifest.wall_seconds = earlier_seconds;
     manifest.write(dir)?;
     let (skipped, pending): (Vec<usize>, Vec<usize>) =
         request.shard.runs(config.runs).partition(|&run| is_complete(dir, run));
@@ -125,17 +128,22 @@ pub fn run_experiment(
     })?;
     progress.end();
     let complete = summarise_dir(dir, config)?;
+    let seconds = start.elapsed().as_secs_f64();
+    manifest.wall_seconds += seconds;
     manifest.finish();
     manifest.write(dir)?;
-    Ok(RunReport { computed: pending, skipped, complete, total: config.runs, seconds: start.elapsed().as_secs_f64() })
+    let total_seconds = manifest.wall_seconds;
+    Ok(RunReport { computed: pending, skipped, complete, total: config.runs, seconds, total_seconds })
 }
 
 /// Checks that `dir` is empty, absent or holds results of `config`; with `force`, clears
-/// results of another config. Creates `dir/runs` and `dir/eval`.
-fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<(), ExperimentError> {
+/// results of another config. Creates `dir/runs` and `dir/eval`. Returns the wall time already
+/// spent on the results kept.
+fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, ExperimentError> {
     let mismatch = |message: String| ExperimentError::Mismatch { path: dir.to_path_buf(), message };
+    let mut earlier_seconds = 0.0;
     match Manifest::read(dir)? {
-        Some(existing) if existing.config == *config => {}
+        Some(existing) if existing.config == *config => earlier_seconds = existing.wall_seconds,
         Some(existing) if !force => {
             return Err(mismatch(format!(
                 "holds results of a different config (experiment `{}`, {} runs × {} episodes, seed {}); use another \
@@ -152,7 +160,7 @@ fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<(), Exper
         let path = dir.join(sub);
         std::fs::create_dir_all(&path).map_err(|e| ExperimentError::io(path, e))?;
     }
-    Ok(())
+    Ok(earlier_seconds)
 }
 
 fn has_entries(dir: &Path) -> Result<bool, ExperimentError> {
@@ -208,7 +216,8 @@ pub struct MergeReport {
 
 /// Merges shard directories of one experiment into `out`: checks that their configs agree,
 /// copies every complete run (a run found in two shards must be byte-identical in both), writes
-/// the manifest and the summaries. The result equals an unsharded run's.
+/// the manifest (its wall time is the shards' summed) and the summaries. The result equals an
+/// unsharded run's.
 pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport, ExperimentError> {
     let first = shards.first().ok_or_else(|| ExperimentError::NoResults {
         path: out.to_path_buf(),
@@ -228,6 +237,9 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport,
     }
     prepare(out, &config, force)?;
     let mut manifest = Manifest::new(&config, None);
+    for dir in shards {
+        manifest.wall_seconds += Manifest::read(dir)?.map_or(0.0, |m| m.wall_seconds);
+    }
     manifest.merged_from = shards.iter().map(|d| d.display().to_string()).collect();
     for dir in shards {
         for run in (0..config.runs).filter(|&run| is_complete(dir, run)) {

@@ -38,6 +38,10 @@ pub struct Manifest {
     pub started_unix_s: u64,
     /// When it finished, once it has.
     pub finished_unix_s: Option<u64>,
+    /// The wall-clock seconds spent computing this directory's runs, over every command that
+    /// ran or resumed it.
+    #[serde(default)]
+    pub wall_seconds: f64,
 }
 
 impl Manifest {
@@ -53,6 +57,7 @@ impl Manifest {
             merged_from: Vec::new(),
             started_unix_s: now(),
             finished_unix_s: None,
+            wall_seconds: 0.0,
         }
     }
 

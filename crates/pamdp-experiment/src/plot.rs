@@ -367,6 +367,7 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plan: &Plan) -> Res
     let mut chart = ChartBuilder::on(root)
         .caption(&plan.figure.title, text_style(TITLE_SIZE))
         .margin(20)
+        .margin_right(40)
         .x_label_area_size(55)
         .y_label_area_size(75)
         .build_cartesian_2d(x_low..x_high, y_low..y_high)

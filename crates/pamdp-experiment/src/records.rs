@@ -262,8 +262,8 @@ pub(crate) struct Fields<'a, const N: usize> {
     line: u64,
     /// The column names.
     header: &'a [&'a str; N],
-    /// The raw fields.
-    values: [&'a str; N],
+    /// The row, with exactly `N` fields.
+    record: &'a csv::StringRecord,
 }
 
 impl<const N: usize> Fields<'_, N> {
@@ -277,9 +277,13 @@ impl<const N: usize> Fields<'_, N> {
         self.header[column]
     }
 
+    fn value(&self, column: usize) -> &str {
+        self.record.get(column).unwrap_or_default()
+    }
+
     /// Column `column` parsed as a number of type `T`.
     pub(crate) fn number<T: FromStr>(&self, column: usize) -> Result<T, ExperimentError> {
-        let value = self.values[column];
+        let value = self.value(column);
         value.parse().map_err(|_| {
             self.error(format!(
                 "column `{}`: `{value}` is not a valid {}",
@@ -291,12 +295,12 @@ impl<const N: usize> Fields<'_, N> {
 
     /// Column `column` as an optional number: empty is `None`.
     pub(crate) fn optional_number(&self, column: usize) -> Result<Option<f64>, ExperimentError> {
-        if self.values[column].is_empty() { Ok(None) } else { self.number(column).map(Some) }
+        if self.value(column).is_empty() { Ok(None) } else { self.number(column).map(Some) }
     }
 
     /// Column `column` as a flag written `0` or `1`.
     fn flag(&self, column: usize) -> Result<bool, ExperimentError> {
-        match self.values[column] {
+        match self.value(column) {
             "0" => Ok(false),
             "1" => Ok(true),
             other => Err(self.error(format!("column `{}`: `{other}` is neither 0 nor 1", self.header[column]))),
@@ -305,7 +309,7 @@ impl<const N: usize> Fields<'_, N> {
 
     /// Column `column` as a phase name (`init`, `enac`, `relearn` or `sarsa`).
     fn phase(&self, column: usize) -> Result<&str, ExperimentError> {
-        let value = self.values[column];
+        let value = self.value(column);
         PHASES.iter().map(|phase| phase.as_str()).find(|name| *name == value).ok_or_else(|| {
             self.error(format!(
                 "column `{}`: unknown phase `{value}` (expected init, enac, relearn or sarsa)",
@@ -315,62 +319,55 @@ impl<const N: usize> Fields<'_, N> {
     }
 }
 
-/// Reads the CSV file `path`, checks its header is exactly `header` and parses every data row
-/// with `parse_row`. Every line, the last included, must end with a line ending.
+/// Reads the CSV file `path` (with the `csv` crate), checks its header is exactly `header` and
+/// parses every data row with `parse_row`. Every line, the last included, must end with a line
+/// ending, so a file cut off inside its last field is an error too.
 pub(crate) fn read_table<const N: usize, T>(
     path: &Path,
     header: &[&str; N],
     mut parse_row: impl FnMut(&Fields<'_, N>) -> Result<T, ExperimentError>,
 ) -> Result<Vec<T>, ExperimentError> {
-    let text = read_text(path)?;
-    let mut lines = text.split_inclusive('\n').zip(1u64..);
-    let csv_error = |line, message: String| ExperimentError::Csv { path: path.to_path_buf(), line, message };
-    let (first, _) = lines.next().ok_or_else(|| csv_error(1, "the file is empty (no header)".to_owned()))?;
-    let expected = header.join(",");
-    if complete_line(first) != Some(expected.as_str()) {
-        return Err(csv_error(1, format!("expected the header `{expected}`, found `{}`", first.trim_end())));
-    }
-    lines
-        .map(|(raw, line)| {
-            let (content, cut_off) = complete_line(raw).map_or((raw, true), |content| (content, false));
-            let values = split_fields(content).map_err(|found| {
-                let hint = if cut_off { " (the file is cut off)" } else { "" };
-                csv_error(line, format!("expected {N} fields ({}), found {found}{hint}", header.join(",")))
-            })?;
-            if cut_off {
-                return Err(csv_error(line, "the row has no line ending (the file is cut off)".to_owned()));
-            }
-            parse_row(&Fields { path, line, header, values })
-        })
-        .collect()
-}
-
-/// The file's text; invalid UTF-8 is a CSV error on the line where it occurs.
-fn read_text(path: &Path) -> Result<String, ExperimentError> {
     let bytes = fs::read(path).map_err(|e| ExperimentError::io(path, e))?;
-    String::from_utf8(bytes).map_err(|e| {
-        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = 1 + valid.iter().filter(|&&b| b == b'\n').count() as u64;
-        ExperimentError::Csv { path: path.to_path_buf(), line, message: "the line is not valid UTF-8".to_owned() }
-    })
-}
-
-/// A line without its `\n`, or `None` if it has none (the file was cut off).
-fn complete_line(raw: &str) -> Option<&str> {
-    raw.strip_suffix('\n')
-}
-
-/// The `N` comma-separated fields of `line`, or `Err(the number found)`.
-fn split_fields<const N: usize>(line: &str) -> Result<[&str; N], usize> {
-    let mut values = [""; N];
-    let mut found = 0;
-    for field in line.split(',') {
-        if let Some(slot) = values.get_mut(found) {
-            *slot = field;
-        }
-        found += 1;
+    let csv_error = |line, message: String| ExperimentError::Csv { path: path.to_path_buf(), line, message };
+    let lines = bytes.iter().filter(|&&b| b == b'\n').count() as u64;
+    if bytes.is_empty() {
+        return Err(csv_error(1, "the file is empty (no header)".to_owned()));
     }
-    if found == N { Ok(values) } else { Err(found) }
+    let cut_off = !bytes.ends_with(b"\n");
+    let mut reader = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(bytes.as_slice());
+    let mut rows = Vec::with_capacity(usize::try_from(lines).unwrap_or(0));
+    let mut record = csv::StringRecord::new();
+    let mut line = 0;
+    loop {
+        let more = reader.read_record(&mut record).map_err(|e| {
+            let at = e.position().map_or(line + 1, |p| p.line());
+            csv_error(at, format!("not a valid CSV row: {e}"))
+        })?;
+        if !more {
+            break;
+        }
+        line = record.position().map_or(line + 1, |p| p.line());
+        let hint = if cut_off && line > lines { " (the file is cut off)" } else { "" };
+        if line == 1 {
+            if record.iter().ne(header.iter().copied()) {
+                let found = record.iter().collect::<Vec<_>>().join(",");
+                return Err(csv_error(1, format!("expected the header `{}`, found `{found}`{hint}", header.join(","))));
+            }
+            continue;
+        }
+        if record.len() != N {
+            let message = format!("expected {N} fields ({}), found {}{hint}", header.join(","), record.len());
+            return Err(csv_error(line, message));
+        }
+        if !hint.is_empty() {
+            return Err(csv_error(line, "the row has no line ending (the file is cut off)".to_owned()));
+        }
+        rows.push(parse_row(&Fields { path, line, header, record: &record })?);
+    }
+    if line == 0 {
+        return Err(csv_error(1, "the file is empty (no header)".to_owned()));
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]
@@ -431,21 +428,7 @@ mod tests {
     }
 
     #[test]
-    fn fields_are_split_exactly() {
-        assert_eq!(split_fields::<3>("a,,c"), Ok(["a", "", "c"]));
-        assert_eq!(split_fields::<3>("a,b"), Err(2));
-        assert_eq!(split_fields::<3>("a,b,c,d"), Err(4));
-        assert_eq!(split_fields::<1>(""), Ok([""]));
-    }
-
-    #[test]
     fn the_tmp_file_sits_beside_the_target() {
         assert_eq!(tmp_path(Path::new("out/runs/run-001.csv")), PathBuf::from("out/runs/run-001.csv.tmp"));
-    }
-
-    #[test]
-    fn complete_lines_need_their_line_ending() {
-        assert_eq!(complete_line("1,2\n"), Some("1,2"));
-        assert_eq!(complete_line("1,2"), None);
     }
 }

@@ -45,7 +45,8 @@ pub struct Row {
     pub published: Option<f64>,
     /// The final greedy evaluation's success rate and mean return.
     pub greedy: Option<(Stats, Stats)>,
-    /// The wall time of this invocation's runs, in seconds.
+    /// The wall time spent on the experiment's runs, in seconds (over every command that ran or
+    /// resumed it).
     pub seconds: f64,
 }
 
@@ -65,7 +66,7 @@ impl Row {
             cumulative: last.cumulative,
             published: result.published,
             greedy: curves.evals.last().map(|e| (e.success_rate, e.mean_return)),
-            seconds: result.run.seconds,
+            seconds: result.run.total_seconds,
         })
     }
 
