@@ -15,7 +15,7 @@ pub struct Args {
     /// What to draw.
     #[arg(long, value_enum, default_value = "cumulative")]
     metric: Metric,
-    /// The figure's files without extension (default: <first DIR>/<metric>); `.png` and `.svg` are written.
+    /// The figure's files without extension (default: `FIRST_DIR/METRIC`); `.png` and `.svg` are written.
     #[arg(long)]
     out: Option<PathBuf>,
     /// The figure's title (default: domain and metric).

@@ -25,7 +25,7 @@ pub struct Args {
     /// The master seed (overrides the config's `seed`).
     #[arg(long)]
     seed: Option<u64>,
-    /// The results directory (default: results/<name>).
+    /// The results directory (default: `results/NAME`, NAME the config's name).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Compute only shard I of N (runs i with i mod N = I), e.g. 0/4.
