@@ -69,7 +69,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         }
     }
     println!("\nReturns: Goal +50 for a goal, minus the ball's distance to the goal otherwise;");
-    println!("Platform, the fraction of the level covered. To train the paper's learners, see");
-    println!("`pamdp presets` and `pamdp train --preset NAME` (README.md).");
+    println!("Platform, the fraction of the level covered. `pamdp reproduce` runs the paper's");
+    println!("experiments; `pamdp train --preset NAME` trains one agent (README.md).");
     Ok(ExitCode::SUCCESS)
 }
