@@ -158,9 +158,22 @@ fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, Expe
     }
     for sub in ["runs", "eval"] {
         let path = dir.join(sub);
-        std::fs::create_dir_all(&path).map_err(|e| ExperimentError::io(path, e))?;
+        std::fs::create_dir_all(&path).map_err(|e| ExperimentError::io(&path, e))?;
+        remove_temporary_files(&path)?;
     }
     Ok(earlier_seconds)
+}
+
+/// Removes the `*.tmp` files an interrupted write left in `dir`.
+fn remove_temporary_files(dir: &Path) -> Result<(), ExperimentError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| ExperimentError::io(dir, e))?;
+    for entry in entries {
+        let path = entry.map_err(|e| ExperimentError::io(dir, e))?.path();
+        if path.extension().is_some_and(|ext| ext == "tmp") {
+            std::fs::remove_file(&path).map_err(|e| ExperimentError::io(path, e))?;
+        }
+    }
+    Ok(())
 }
 
 fn has_entries(dir: &Path) -> Result<bool, ExperimentError> {

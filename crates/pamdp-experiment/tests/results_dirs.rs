@@ -84,9 +84,8 @@ fn an_interrupted_experiment_resumes_to_the_same_results() {
     let report = run_experiment(&config, &resumed, &request(2, Shard::ALL), &NoProgress).unwrap();
     assert_eq!(report.skipped, vec![0, 2]);
     assert_eq!(report.computed, vec![1, 3]);
-    let mut got = results(&resumed);
-    got.retain(|path, _| !path.to_string_lossy().ends_with(".tmp"));
-    assert_eq!(got, results(&whole));
+    assert!(!resumed.join("runs/run-003.csv.tmp").exists(), "the stale temporary file is removed");
+    assert_eq!(results(&resumed), results(&whole));
 }
 
 #[test]
