@@ -41,6 +41,8 @@ pub struct Row {
     pub episodes: u64,
     /// The final across-run cumulative mean.
     pub cumulative: Stats,
+    /// The final across-run sliding-window mean (the level of the last episodes).
+    pub window: Stats,
     /// The paper's level.
     pub published: Option<f64>,
     /// The final greedy evaluation's success rate and mean return.
@@ -64,6 +66,7 @@ impl Row {
             runs: result.run.complete,
             episodes: last.episode + 1,
             cumulative: last.cumulative,
+            window: last.window,
             published: result.published,
             greedy: curves.evals.last().map(|e| (e.success_rate, e.mean_return)),
             seconds: result.run.total_seconds,
@@ -149,10 +152,18 @@ fn header(md: &mut String, request: &ReproduceRequest, total: f64) {
     );
 }
 
+fn domain_name(domain: Domain) -> &'static str {
+    match domain {
+        Domain::Goal => "Goal",
+        Domain::Platform => "Platform",
+    }
+}
+
 fn domain_section(md: &mut String, domain: Domain, rows: &[&Row]) {
-    let (name, greedy) = match domain {
-        Domain::Goal => ("Goal", "greedy P(goal) · return"),
-        Domain::Platform => ("Platform", "greedy return"),
+    let name = domain_name(domain);
+    let greedy = match domain {
+        Domain::Goal => "greedy P(goal) · return",
+        Domain::Platform => "greedy return",
     };
     let _ = writeln!(md, "## {name}\n");
     let _ = writeln!(md, "![{name}: cumulative mean]({0}.png) ![{name}: greedy]({0}-greedy.png)\n", domain.as_str());
@@ -190,14 +201,22 @@ fn discussion(md: &mut String, rows: &[Row], results: &[ExperimentResult]) {
     let _ = writeln!(md, "## Where we agree and where we differ\n");
     for (row, result) in rows.iter().zip(results) {
         let Some(paper) = row.published else { continue };
+        let rising = if row.window.mean > row.cumulative.mean + 0.01 {
+            " — above the cumulative mean, which is therefore still rising"
+        } else {
+            ""
+        };
+        let points = (100.0 * (row.cumulative.mean - paper)).round() as i64;
         let _ = writeln!(
             md,
-            "* {} {}: ours {} against the paper's ≈ {} — {}.",
-            result.config.preset.env.domain,
+            "* {} {}: ours {} against the paper's ≈ {} ({points:+} points) — {}. The last {} episodes average {}{rising}.",
+            domain_name(result.config.preset.env.domain),
             row.label,
             percent(row.cumulative.mean),
             percent(paper),
-            row.verdict().unwrap_or("")
+            row.verdict().unwrap_or(""),
+            result.config.summary.window,
+            percent(row.window.mean),
         );
     }
     let _ = writeln!(md);
