@@ -75,6 +75,11 @@ fn run_shard_merge_and_plot() {
     assert!(stdout.contains("3/3 runs complete"), "{stdout}");
     let rerun = ok(&pamdp(&[&["run", path(&config), "--out", path(&whole)][..], &common].concat()));
     assert!(rerun.contains("0 runs computed, 3 already complete"), "{rerun}");
+    let agents = tmp.path().join("agents");
+    ok(&pamdp(&[&["run", path(&config), "--out", path(&agents), "--save-agents"][..], &common].concat()));
+    for run in 0..3 {
+        assert!(agents.join(format!("agents/run-{run:03}.json")).is_file());
+    }
 
     let mut shards = Vec::new();
     for i in 0..2 {

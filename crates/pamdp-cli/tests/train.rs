@@ -102,3 +102,17 @@ fn train_refuses_bad_requests_readably() {
     let stderr = text(&out.stderr);
     assert!(stderr.contains("episodes") && stderr.contains("10050"), "{stderr}");
 }
+
+#[test]
+fn train_saves_a_loadable_agent() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("agent.json");
+    let out = pamdp(&["train", "--preset", "platform-fixed-sarsa-orig", "--episodes", "300", "--save", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let saved: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(saved["format"], "pamdp-agent");
+    assert_eq!(saved["domain"], "platform");
+    assert_eq!(saved["trained_episodes"], 300);
+    assert_eq!(saved["omega"].as_array().unwrap().len(), 3);
+    assert_eq!(saved["preset"]["name"], "platform-fixed-sarsa-orig");
+}

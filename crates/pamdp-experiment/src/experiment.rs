@@ -5,6 +5,7 @@
 //! DIR/manifest.json          resolved config, seeds, version, times
 //! DIR/runs/run-NNN.csv       one row per training episode
 //! DIR/eval/run-NNN.csv       the greedy evaluations of the run
+//! DIR/agents/run-NNN.json    the trained agent (with `save_agents`)
 //! DIR/summary.csv            across-run mean ± s.e. of the cumulative and sliding-window means
 //! DIR/eval_summary.csv       across-run mean ± s.e. of the greedy evaluations
 //! ```
@@ -40,9 +41,18 @@ pub fn evals_path(dir: &Path, run: usize) -> PathBuf {
     dir.join("eval").join(run_file_name(run))
 }
 
+/// The saved agent of run `run` in `dir`.
+pub fn agent_path(dir: &Path, run: usize) -> PathBuf {
+    dir.join("agents").join(format!("run-{run:03}.json"))
+}
+
 /// Whether run `run` is complete in `dir`.
 pub fn is_complete(dir: &Path, run: usize) -> bool {
     evals_path(dir, run).is_file() && episodes_path(dir, run).is_file()
+}
+
+fn is_complete_for(dir: &Path, run: usize, request: &RunRequest) -> bool {
+    is_complete(dir, run) && (!request.save_agents || agent_path(dir, run).is_file())
 }
 
 /// How an experiment is run.
@@ -54,6 +64,9 @@ pub struct RunRequest {
     pub shard: Shard,
     /// Replace results of a different config instead of refusing.
     pub force: bool,
+    /// Also save every run's trained agent (`agents/run-NNN.json`); a run without its agent
+    /// file then counts as incomplete.
+    pub save_agents: bool,
 }
 
 /// Receives progress reports; called from the worker threads.
@@ -111,7 +124,11 @@ pub fn run_experiment(
     manifest.wall_seconds = earlier_seconds;
     manifest.write(dir)?;
     let (skipped, pending): (Vec<usize>, Vec<usize>) =
-        request.shard.runs(config.runs).partition(|&run| is_complete(dir, run));
+        request.shard.runs(config.runs).partition(|&run| is_complete_for(dir, run, request));
+    if request.save_agents {
+        let agents = dir.join("agents");
+        std::fs::create_dir_all(&agents).map_err(|e| ExperimentError::io(agents, e))?;
+    }
     progress.begin(&config.name, pending.len(), config.runs, config.episodes);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(request.jobs.max(1))
@@ -120,6 +137,10 @@ pub fn run_experiment(
     pool.install(|| {
         pending.par_iter().try_for_each(|&run| {
             let out = run_one(config, run)?;
+            if request.save_agents {
+                let path = agent_path(dir, run);
+                out.agent.save(&path).map_err(|e| ExperimentError::Mismatch { path, message: e.to_string() })?;
+            }
             write_episodes(&episodes_path(dir, run), &out.episodes)?;
             write_evals(&evals_path(dir, run), &out.evals)?;
             progress.run_finished(run, out.episodes.len() as u64, out.seconds);
@@ -161,6 +182,10 @@ fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, Expe
         std::fs::create_dir_all(&path).map_err(|e| ExperimentError::io(&path, e))?;
         remove_temporary_files(&path)?;
     }
+    let agents = dir.join("agents");
+    if agents.is_dir() {
+        remove_temporary_files(&agents)?;
+    }
     Ok(earlier_seconds)
 }
 
@@ -186,7 +211,7 @@ fn has_entries(dir: &Path) -> Result<bool, ExperimentError> {
 
 /// Removes the results pamdp writes into `dir` (nothing else).
 fn clear(dir: &Path) -> Result<(), ExperimentError> {
-    for sub in ["runs", "eval"] {
+    for sub in ["runs", "eval", "agents"] {
         let path = dir.join(sub);
         if path.is_dir() {
             std::fs::remove_dir_all(&path).map_err(|e| ExperimentError::io(path, e))?;
@@ -256,6 +281,11 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport,
     manifest.merged_from = shards.iter().map(|d| d.display().to_string()).collect();
     for dir in shards {
         for run in (0..config.runs).filter(|&run| is_complete(dir, run)) {
+            if agent_path(dir, run).is_file() {
+                let agents = out.join("agents");
+                std::fs::create_dir_all(&agents).map_err(|e| ExperimentError::io(agents, e))?;
+                copy_run_file(&agent_path(dir, run), &agent_path(out, run))?;
+            }
             copy_run_file(&episodes_path(dir, run), &episodes_path(out, run))?;
             copy_run_file(&evals_path(dir, run), &evals_path(out, run))?;
         }

@@ -90,7 +90,7 @@ fn paper_config(p: &PaperExperiment, quick: bool) -> Result<ResolvedConfig, Expe
 /// Runs every paper experiment into `request.out/<name>/` (resuming what is there), then draws
 /// the figures and writes `report.md`. Returns the report's path.
 pub fn reproduce(request: &ReproduceRequest, progress: &dyn Progress) -> Result<PathBuf, ExperimentError> {
-    let run_request = RunRequest { jobs: request.jobs, shard: Shard::ALL, force: request.force };
+    let run_request = RunRequest { jobs: request.jobs, shard: Shard::ALL, force: request.force, save_agents: false };
     let mut results = Vec::with_capacity(PAPER.len());
     for paper in &PAPER {
         let config = paper_config(paper, request.quick)?;

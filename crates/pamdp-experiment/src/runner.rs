@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use pamdp_core::seed::rng_from_seed;
-use pamdp_linear::{LearnError, LinearAgent, Trainer, evaluate_greedy};
+use pamdp_linear::{LearnError, LinearAgent, SavedAgent, Trainer, evaluate_greedy};
 
 use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
@@ -18,6 +18,8 @@ pub struct RunOutput {
     pub episodes: Vec<EpisodeRow>,
     /// The greedy evaluations, in training order (the last one after training).
     pub evals: Vec<EvalRow>,
+    /// The trained agent, ready to save.
+    pub agent: SavedAgent,
     /// The run's wall time in seconds (not part of its results).
     pub seconds: f64,
 }
@@ -61,5 +63,6 @@ pub fn run_one(config: &ResolvedConfig, run: usize) -> Result<RunOutput, Experim
     if evals.last().is_none_or(|e| e.at_episode != ran) {
         evaluate(trainer.agent_mut(), ran, &mut evals).map_err(learn)?;
     }
-    Ok(RunOutput { episodes, evals, seconds: start.elapsed().as_secs_f64() })
+    let agent = SavedAgent::from_agent(&config.preset, trainer.agent(), ran);
+    Ok(RunOutput { episodes, evals, agent, seconds: start.elapsed().as_secs_f64() })
 }

@@ -26,7 +26,7 @@ fn config() -> ResolvedConfig {
 }
 
 fn request(jobs: usize, shard: Shard) -> RunRequest {
-    RunRequest { jobs, shard, force: false }
+    RunRequest { jobs, shard, force: false, save_agents: false }
 }
 
 /// Every result file of `dir` (not the manifest, whose times differ), by relative path.
@@ -66,6 +66,29 @@ fn results_do_not_depend_on_jobs_or_shards() {
     let report = merge(&merged, &shards, false).unwrap();
     assert_eq!((report.complete, report.total), (4, 4));
     assert_eq!(results(&merged), expected, "merged shards differ from the unsharded run");
+}
+
+#[test]
+fn saved_agents_are_byte_identical_whatever_the_jobs_and_act_like_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = config();
+    let with = |jobs| RunRequest { save_agents: true, ..request(jobs, Shard::ALL) };
+    let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
+    run_experiment(&config, &one, &with(1), &NoProgress).unwrap();
+    run_experiment(&config, &two, &with(2), &NoProgress).unwrap();
+    for run in 0..4 {
+        let name = format!("agents/run-{run:03}.json");
+        assert_eq!(std::fs::read(one.join(&name)).unwrap(), std::fs::read(two.join(&name)).unwrap(), "{name}");
+    }
+    let saved = pamdp_linear::SavedAgent::load(&one.join("agents/run-001.json")).unwrap();
+    assert_eq!(saved.trained_episodes, 2150);
+    let out = pamdp_experiment::runner::run_one(&config, 1).unwrap();
+    assert_eq!(saved, out.agent);
+    // Asking for agents afterwards recomputes the runs that lack one.
+    let plain = tmp.path().join("plain");
+    run_experiment(&config, &plain, &request(2, Shard::ALL), &NoProgress).unwrap();
+    let report = run_experiment(&config, &plain, &with(2), &NoProgress).unwrap();
+    assert_eq!(report.computed, vec![0, 1, 2, 3]);
 }
 
 #[test]

@@ -13,7 +13,8 @@
 //! * learning: [`linear_q`], [`traces`] and [`sarsa_lambda`] (Q-LEARN), [`enac`] (P-UPDATE);
 //! * algorithms: [`qpamdp`] (Q-PAMDP(k)), [`direct_enac`] and [`fixed_sarsa`] (the
 //!   baselines), driven over an episode [`budget`] by [`trainer::Trainer`];
-//! * [`presets`]: the reference settings of every algorithm on both domains, as data.
+//! * [`presets`]: the reference settings of every algorithm on both domains, as data;
+//! * [`saved`]: trained agents as versioned JSON files.
 
 pub mod agent;
 pub mod budget;
@@ -31,6 +32,7 @@ pub mod presets;
 pub mod q_features;
 pub mod qpamdp;
 pub mod sarsa_lambda;
+pub mod saved;
 pub mod softmax;
 pub mod temperature;
 pub mod traces;
@@ -51,6 +53,7 @@ pub use param_features::{ParamFeatures, goal_policy, keeper_projection, platform
 pub use presets::{Algorithm, Preset, UnknownPreset};
 pub use qpamdp::{QPamdp, QPamdpExploration, QPamdpParams, QPamdpSchedule};
 pub use sarsa_lambda::{AlphaBound, SarsaLambda, SarsaParams, StepSize, Transition};
+pub use saved::{AgentFileError, SavedAgent};
 pub use softmax::SoftmaxRule;
 pub use temperature::Temperature;
 pub use traces::AccumulatingTraces;

@@ -34,6 +34,9 @@ pub struct Args {
     /// Replace results of a different config in the output directory.
     #[arg(long)]
     force: bool,
+    /// Also save every run's trained agent as DIR/agents/run-NNN.json.
+    #[arg(long)]
+    save_agents: bool,
 }
 
 /// The default number of worker threads: the machine's cores.
@@ -50,6 +53,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         jobs: args.jobs.unwrap_or_else(default_jobs),
         shard: args.shard.unwrap_or(Shard::ALL),
         force: args.force,
+        save_agents: args.save_agents,
     };
     let report = run_experiment(&config, &out, &request, &Reporter::stderr())?;
     println!(

@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 use pamdp_core::seed::{derive_seed, rng_from_seed};
 use pamdp_domains::Domain;
 use pamdp_linear::presets::{self, Preset};
-use pamdp_linear::{EpisodeRecord, Trainer, evaluate_greedy};
+use pamdp_linear::{EpisodeRecord, SavedAgent, Trainer, evaluate_greedy};
 use serde_json::json;
 
 /// Options of `pamdp train`.
@@ -32,6 +32,9 @@ pub struct Args {
     /// Write one CSV row per training episode here.
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
+    /// Save the trained agent (ω, θ and the preset) to this JSON file.
+    #[arg(long, value_name = "FILE.json")]
+    save: Option<PathBuf>,
     /// After training, run this many episodes of the greedy policy (τ = 0, Σ = 0) on a
     /// separately seeded environment (MP-DQN's protocol).
     #[arg(long, value_name = "N")]
@@ -55,6 +58,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
         write_csv(path, domain, &records).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.save {
+        SavedAgent::from_agent(&preset, trainer.agent(), ran).save(path)?;
     }
 
     let metric = |r: &EpisodeRecord| if domain == Domain::Goal { f64::from(u8::from(r.success)) } else { r.ret };
