@@ -15,6 +15,7 @@
 
 pub mod goal;
 pub mod platform;
+mod recorder;
 mod registry;
 pub mod replay;
 mod variant;

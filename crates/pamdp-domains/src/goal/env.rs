@@ -13,6 +13,7 @@ use super::physics::{advance, collide};
 use super::player::{can_kick, kick_to, shoot_goal};
 use super::scoring::{GoalOutcome, goal_distance, in_field, in_net};
 use super::state::{Ball, GoalState, Player, STATE_DIM};
+use crate::recorder::FrameRecorder;
 use crate::variant::Variant;
 use crate::vec2::Vec2;
 
@@ -50,6 +51,7 @@ pub struct GoalEnv<N: Noise = LiveNoise> {
     outcome: Option<GoalOutcome>,
     observation_space: BoxSpace,
     action_space: ParamActionSpace,
+    recorder: FrameRecorder,
 }
 
 /// The action space of both variants (the paper's domain; the original does not clip to it).
@@ -94,6 +96,7 @@ impl<N: Noise> GoalEnv<N> {
             outcome: None,
             observation_space: goal_observation_space(),
             action_space: goal_action_space(),
+            recorder: FrameRecorder::default(),
         }
     }
 
@@ -114,6 +117,18 @@ impl<N: Noise> GoalEnv<N> {
         Ok(&self.obs)
     }
 
+    /// Switches the per-frame recorder on or off (off by default, when it costs nothing).
+    pub fn record_frames(&mut self, on: bool) {
+        self.recorder.set(on);
+    }
+
+    /// The raw state ([`GoalState::to_raw`] layout) after every simulated frame of the last
+    /// step, flattened: `STATE_DIM` values per frame. Empty when recording is off, after a
+    /// reset, and after a step that simulated nothing (the timeout).
+    pub fn recorded_frames(&self) -> &[f64] {
+        self.recorder.frames()
+    }
+
     /// How the finished episode ended.
     pub fn goal_outcome(&self) -> Option<GoalOutcome> {
         self.outcome
@@ -125,6 +140,7 @@ impl<N: Noise> GoalEnv<N> {
         self.running = true;
         self.outcome = None;
         self.executed.params.clear();
+        self.recorder.clear();
     }
 
     /// The initial state of `domains.md` §1.4: the player on the half-way line at a uniform
@@ -203,6 +219,8 @@ impl<N: Noise> GoalEnv<N> {
         loop {
             frames += 1;
             let (reward, outcome) = self.frame(behaviour);
+            let state = &self.state;
+            self.recorder.push(|| state.to_raw());
             if outcome.is_some() {
                 return (reward, frames, outcome);
             }
@@ -249,6 +267,7 @@ impl<N: Noise> Env for GoalEnv<N> {
             return Err(EnvError::NeedsReset);
         }
         let behaviour = self.behaviour(action)?;
+        self.recorder.clear();
         self.state.time += 1;
         let (reward, frames, outcome) = if self.state.time == MAX_TIME {
             (-goal_distance(self.state.ball.pos), 0, Some(GoalOutcome::Timeout))
@@ -283,5 +302,58 @@ impl<N: Noise> Env for GoalEnv<N> {
 
     fn outcome(&self) -> Option<Outcome> {
         self.outcome.map(|o| Outcome { label: o.label(), success: o == GoalOutcome::Goal })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use pamdp_core::UniformPolicy;
+
+    use super::*;
+    use crate::goal::GoalParams;
+
+    #[test]
+    fn recorded_frames_match_each_step() {
+        for variant in Variant::ALL {
+            let mut env = GoalEnv::from_seed(GoalParams::for_variant(variant), 11);
+            env.record_frames(true);
+            let mut policy = UniformPolicy::new(env.action_space().clone(), 12);
+            let mut action = ParamAction::default();
+            let mut steps = 0;
+            for _ in 0..20 {
+                env.reset(None);
+                assert!(env.recorded_frames().is_empty());
+                loop {
+                    policy.act(env.observation(), &mut action);
+                    let step = env.step(&action).unwrap();
+                    let (frames, done) = (step.frames as usize, step.done());
+                    let recorded = env.recorded_frames();
+                    assert_eq!(recorded.len(), frames * STATE_DIM, "{variant}: frames of step {steps}");
+                    if frames > 0 {
+                        assert_eq!(&recorded[recorded.len() - STATE_DIM..], &env.goal_state().to_raw());
+                    }
+                    steps += 1;
+                    if done {
+                        break;
+                    }
+                }
+            }
+            assert!(steps > 20);
+        }
+    }
+
+    #[test]
+    fn recording_is_off_by_default_and_can_be_switched_off() {
+        let mut env = GoalEnv::from_seed(GoalParams::for_variant(Variant::GymPort), 3);
+        env.reset(None);
+        let dim = env.action_space().params(0).map_or(0, BoxSpace::dim);
+        let action = ParamAction::new(0, [10.0, 0.0][..dim].to_vec());
+        env.step(&action).unwrap();
+        assert!(env.recorded_frames().is_empty());
+        env.record_frames(true);
+        env.record_frames(false);
+        env.reset(None);
+        env.step(&action).unwrap();
+        assert!(env.recorded_frames().is_empty());
     }
 }

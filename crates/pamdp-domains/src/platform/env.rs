@@ -11,6 +11,7 @@ use super::params::PlatformParams;
 use super::physics::{advance, enemy_update, fall, ground_bound, jump_to, run};
 use super::state::{PlatformState, STATE_DIM};
 use super::world::{FLOOR_Y, PLATFORMS, RIGHT_BOUND, colliding, decollide, on_platforms, touches_enemy};
+use crate::recorder::FrameRecorder;
 use crate::variant::Variant;
 
 /// Index of the run action.
@@ -71,6 +72,7 @@ pub struct PlatformEnv<N: Noise = LiveNoise> {
     outcome: Option<PlatformOutcome>,
     observation_space: BoxSpace,
     action_space: ParamActionSpace,
+    recorder: FrameRecorder,
 }
 
 /// The action space of both variants (the original does not clip to it).
@@ -118,6 +120,7 @@ impl<N: Noise> PlatformEnv<N> {
             outcome: None,
             observation_space: platform_observation_space(params.variant),
             action_space: platform_action_space(),
+            recorder: FrameRecorder::default(),
         }
     }
 
@@ -138,6 +141,18 @@ impl<N: Noise> PlatformEnv<N> {
         Ok(self.observation())
     }
 
+    /// Switches the per-frame recorder on or off (off by default, when it costs nothing).
+    pub fn record_frames(&mut self, on: bool) {
+        self.recorder.set(on);
+    }
+
+    /// The raw state ([`PlatformState::to_raw`] layout) after every simulated frame of the
+    /// last step, flattened: `STATE_DIM` values per frame. Empty when recording is off and
+    /// after a reset.
+    pub fn recorded_frames(&self) -> &[f64] {
+        self.recorder.frames()
+    }
+
     /// How the finished episode ended.
     pub fn platform_outcome(&self) -> Option<PlatformOutcome> {
         self.outcome
@@ -148,6 +163,7 @@ impl<N: Noise> PlatformEnv<N> {
         self.steps = 0;
         self.running = true;
         self.outcome = None;
+        self.recorder.clear();
         self.refresh();
     }
 
@@ -259,10 +275,13 @@ impl<N: Noise> Env for PlatformEnv<N> {
         let p = self.executed_param(action);
         self.executed = [p];
         let xpos = self.state.pos.x;
+        self.recorder.clear();
         let mut frames = 0;
         let mut remaining = RUN_SECONDS;
         let (reward, mut outcome) = loop {
             let (reward, outcome) = self.frame(action.index, p, xpos);
+            let state = &self.state;
+            self.recorder.push(|| state.to_raw());
             frames += 1;
             let running = if action.index == RUN {
                 remaining -= DT;
@@ -306,5 +325,58 @@ impl<N: Noise> Env for PlatformEnv<N> {
 
     fn outcome(&self) -> Option<Outcome> {
         self.outcome.map(|o| Outcome { label: o.label(), success: o == PlatformOutcome::Goal })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use pamdp_core::UniformPolicy;
+
+    use super::*;
+    use crate::platform::PlatformParams;
+
+    #[test]
+    fn recorded_frames_match_each_step() {
+        for variant in Variant::ALL {
+            let mut env = PlatformEnv::from_seed(PlatformParams::for_variant(variant), 11);
+            env.record_frames(true);
+            let mut policy = UniformPolicy::new(env.action_space().clone(), 12);
+            let mut action = ParamAction::default();
+            let mut steps = 0;
+            for _ in 0..20 {
+                env.reset(None);
+                assert!(env.recorded_frames().is_empty());
+                loop {
+                    policy.act(env.observation(), &mut action);
+                    let step = env.step(&action).unwrap();
+                    let (frames, done) = (step.frames as usize, step.done());
+                    let recorded = env.recorded_frames();
+                    assert_eq!(recorded.len(), frames * STATE_DIM, "{variant}: frames of step {steps}");
+                    if frames > 0 {
+                        assert_eq!(&recorded[recorded.len() - STATE_DIM..], &env.platform_state().to_raw());
+                    }
+                    steps += 1;
+                    if done {
+                        break;
+                    }
+                }
+            }
+            assert!(steps > 20);
+        }
+    }
+
+    #[test]
+    fn recording_is_off_by_default_and_can_be_switched_off() {
+        let mut env = PlatformEnv::from_seed(PlatformParams::for_variant(Variant::GymPort), 3);
+        env.reset(None);
+        let dim = env.action_space().params(0).map_or(0, BoxSpace::dim);
+        let action = ParamAction::new(0, [10.0, 0.0][..dim].to_vec());
+        env.step(&action).unwrap();
+        assert!(env.recorded_frames().is_empty());
+        env.record_frames(true);
+        env.record_frames(false);
+        env.reset(None);
+        env.step(&action).unwrap();
+        assert!(env.recorded_frames().is_empty());
     }
 }
