@@ -36,6 +36,8 @@ enum Command {
     Plot(cmd::plot::Args),
     /// Print an experiment config fully resolved (preset and overrides applied, defaults filled).
     CheckConfig(cmd::check_config::Args),
+    /// Draw one episode to files, headless: PNG and SVG still, animated GIF, per-frame CSV.
+    Render(cmd::render::Args),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +53,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => cmd::merge::run(&args),
         Command::Plot(args) => cmd::plot::run(&args),
         Command::CheckConfig(args) => cmd::check_config::run(&args),
+        Command::Render(args) => cmd::render::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -6,6 +6,7 @@ pub mod demo;
 pub mod merge;
 pub mod plot;
 pub mod presets;
+pub mod render;
 pub mod progress;
 pub mod replay;
 pub mod reproduce;

@@ -1,0 +1,146 @@
+//! `pamdp render`: one episode drawn to files (PNG and SVG still, animated GIF, per-frame CSV).
+
+use std::fs;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, anyhow, bail};
+use pamdp_core::ParamAction;
+use pamdp_core::seed::{derive_seed, rng_from_seed};
+use pamdp_domains::replay::parse_episode;
+use pamdp_linear::LinearAgent;
+use pamdp_linear::presets;
+use pamdp_render::{RecordingEnv, RenderOptions, Trajectory, check_size, from_golden, record_episode, render_episode};
+
+/// Options of `pamdp render`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Draw an episode of this golden-format (or `pamdp replay` output) JSON Lines file.
+    #[arg(long, value_name = "FILE.jsonl", required_unless_present = "preset", conflicts_with = "preset")]
+    replay: Option<PathBuf>,
+    /// Which episode of --replay, counting from 0.
+    #[arg(long, value_name = "K", default_value_t = 0, requires = "replay")]
+    episode: usize,
+    /// Draw an episode of this built-in preset's initial policy (see `pamdp presets`).
+    #[arg(long, value_name = "NAME")]
+    preset: Option<String>,
+    /// The environment's seed for --preset (the sampled policy's generator is derived from it).
+    #[arg(long, default_value_t = 0, requires = "preset")]
+    seed: u64,
+    /// Sample actions from the preset's policy (τ = 1) instead of acting greedily.
+    #[arg(long, requires = "preset")]
+    sampled: bool,
+    /// The directory to write episode.png, episode.svg, episode.gif and trajectory.csv into.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// The GIF's frame size (the stills are twice as large); default: the domain's.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    size: Option<(u32, u32)>,
+}
+
+/// Where the episode comes from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// The `episode`-th (from 0) line of a golden-format file.
+    Replay {
+        /// The file.
+        file: PathBuf,
+        /// The episode.
+        episode: usize,
+    },
+    /// A preset's initial policy on a freshly seeded environment.
+    Preset {
+        /// The preset's name.
+        name: String,
+        /// The environment's seed.
+        seed: u64,
+        /// Whether to sample (τ = 1) rather than act greedily.
+        sampled: bool,
+    },
+}
+
+impl Args {
+    /// The source the options name.
+    fn source(&self) -> Result<Source> {
+        match (&self.replay, &self.preset) {
+            (Some(file), None) => Ok(Source::Replay { file: file.clone(), episode: self.episode }),
+            (None, Some(name)) => Ok(Source::Preset { name: name.clone(), seed: self.seed, sampled: self.sampled }),
+            _ => bail!("give exactly one of --replay FILE and --preset NAME"),
+        }
+    }
+}
+
+/// Records the episode, draws it and prints the files written.
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let trajectory = record(&args.source()?)?;
+    let options = RenderOptions { frame_size: args.size, ..RenderOptions::default() };
+    let files = render_episode(&trajectory, &args.out, &options)?;
+    println!(
+        "{} episode: {} decisions, {} frames, outcome {}, return {}",
+        trajectory.domain,
+        trajectory.decisions.len(),
+        trajectory.frame_count(),
+        trajectory.outcome.as_deref().unwrap_or("none"),
+        trajectory.total_return()
+    );
+    for file in files.all() {
+        println!("{}", file.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Records the trajectory of `source`.
+pub fn record(source: &Source) -> Result<Trajectory> {
+    match source {
+        Source::Replay { file, episode } => record_replay(file, *episode),
+        Source::Preset { name, seed, sampled } => record_preset(name, *seed, *sampled),
+    }
+}
+
+fn record_replay(file: &PathBuf, episode: usize) -> Result<Trajectory> {
+    let name = file.display();
+    let text = fs::read_to_string(file).with_context(|| format!("cannot read {name}"))?;
+    let (line, json) = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .nth(episode)
+        .ok_or_else(|| anyhow!("{name} has no episode {episode} (episodes count from 0)"))?;
+    let golden = parse_episode(json, line + 1).with_context(|| format!("{name}"))?;
+    from_golden(&golden).with_context(|| format!("{name}, episode {episode}"))
+}
+
+fn record_preset(name: &str, seed: u64, sampled: bool) -> Result<Trajectory> {
+    let preset = presets::by_name(name)?;
+    let mut agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)
+        .with_context(|| format!("preset `{name}`"))?;
+    let spec = &preset.env;
+    let mut env = RecordingEnv::from_seed(spec.domain, spec.variant, spec.max_steps, seed);
+    let mut rng = rng_from_seed(derive_seed(seed, "render-agent", 0));
+    let policy = |obs: &[f64]| -> ParamAction {
+        if sampled { agent.act(obs, 1.0, &mut rng).clone() } else { agent.act_greedy(obs).clone() }
+    };
+    Ok(record_episode(&mut env, None, policy)?)
+}
+
+/// Parses `WxH`, e.g. `480x320`.
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| format!("`{text}` is not WxH, e.g. 480x320"))?;
+    let parse = |s: &str| s.trim().parse::<u32>().map_err(|e| format!("`{text}`: {e}"));
+    let size = (parse(w)?, parse(h)?);
+    check_size(size.0, size.1).map_err(|e| e.to_string())?;
+    Ok(size)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_bad_ones_are_refused() {
+        assert_eq!(parse_size("480x320"), Ok((480, 320)));
+        assert!(parse_size("480").is_err());
+        assert!(parse_size("axb").is_err());
+        assert!(parse_size("4x4").is_err());
+    }
+}

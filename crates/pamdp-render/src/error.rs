@@ -1,0 +1,81 @@
+//! [`RenderError`]: what can go wrong while recording or drawing an episode.
+
+use std::path::PathBuf;
+
+use pamdp_core::EnvError;
+use pamdp_domains::Domain;
+
+/// Why recording or rendering failed. Errors about a file name it.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The bundled font could not be registered with plotters.
+    #[error("the bundled DejaVu Sans font could not be loaded")]
+    Font,
+    /// A file or directory could not be written.
+    #[error("cannot write {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Drawing failed (the message is the backend's).
+    #[error("cannot draw {target}: {message}")]
+    Draw {
+        /// The file or buffer being drawn.
+        target: String,
+        /// Why.
+        message: String,
+    },
+    /// The GIF encoder failed.
+    #[error("cannot encode the GIF {path}: {message}")]
+    Gif {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// A state of the wrong length was given to draw.
+    #[error("a {domain} state has {expected} values, got {got}")]
+    StateLength {
+        /// The domain.
+        domain: Domain,
+        /// Values expected.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// An image size that cannot be drawn.
+    #[error("invalid image size {width}×{height}: {reason}")]
+    Size {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+        /// Why.
+        reason: &'static str,
+    },
+    /// The environment refused the initial state or a step.
+    #[error("step {step}: {source}")]
+    Env {
+        /// The step (0 for the initial state).
+        step: usize,
+        /// Why.
+        source: EnvError,
+    },
+    /// The trajectory holds no frame.
+    #[error("the trajectory is empty")]
+    Empty,
+}
+
+impl RenderError {
+    /// A [`RenderError::Draw`] for `target` from any displayable backend error.
+    pub(crate) fn draw(target: impl Into<String>, err: impl std::fmt::Display) -> Self {
+        RenderError::Draw { target: target.into(), message: err.to_string() }
+    }
+
+    /// A [`RenderError::Io`] for `path`.
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        RenderError::Io { path: path.into(), source }
+    }
+}

@@ -1,0 +1,353 @@
+//! [`Trajectory`]: an episode's decisions and the raw state of every simulated frame, recorded
+//! from a policy ([`record_episode`]) or from a golden-format episode ([`from_golden`]), and
+//! written as CSV ([`Trajectory::write_csv`]).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use pamdp_core::{Env, LiveNoise, Noise, ParamAction, ReplayNoise, ZeroNoise};
+use pamdp_domains::goal::{self, GoalEnv, GoalParams, GoalState, KickTarget};
+use pamdp_domains::platform::{self, PlatformEnv, PlatformParams, PlatformState};
+use pamdp_domains::replay::{GoldenEpisode, NoiseMode};
+use pamdp_domains::{Domain, Variant};
+
+use crate::error::RenderError;
+
+/// The most decisions [`record_episode`] runs when the environment sets no limit.
+pub const MAX_DECISIONS: usize = 10_000;
+
+/// A Goal or Platform environment with its per-frame recorder, so that episodes of either
+/// domain can be recorded through one type.
+#[derive(Debug, Clone)]
+pub enum RecordingEnv<N: Noise = LiveNoise> {
+    /// Robot Soccer Goal.
+    Goal(GoalEnv<N>),
+    /// Platform.
+    Platform(PlatformEnv<N>),
+}
+
+impl RecordingEnv<LiveNoise> {
+    /// A `domain` environment in `variant` with live noise seeded by `seed`; `max_steps` is
+    /// Platform's decision limit (ignored by Goal, whose limit is built in).
+    pub fn from_seed(domain: Domain, variant: Variant, max_steps: Option<u32>, seed: u64) -> Self {
+        Self::new(domain, variant, max_steps, LiveNoise::new(seed))
+    }
+}
+
+impl<N: Noise> RecordingEnv<N> {
+    /// A `domain` environment in `variant` drawing its randomness from `noise`.
+    pub fn new(domain: Domain, variant: Variant, max_steps: Option<u32>, noise: N) -> Self {
+        match domain {
+            Domain::Goal => RecordingEnv::Goal(GoalEnv::new(GoalParams::for_variant(variant), noise)),
+            Domain::Platform => {
+                RecordingEnv::Platform(PlatformEnv::new(PlatformParams { variant, max_steps }, noise))
+            }
+        }
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> Domain {
+        match self {
+            RecordingEnv::Goal(_) => Domain::Goal,
+            RecordingEnv::Platform(_) => Domain::Platform,
+        }
+    }
+
+    /// The variant.
+    pub fn variant(&self) -> Variant {
+        match self {
+            RecordingEnv::Goal(env) => env.params().variant,
+            RecordingEnv::Platform(env) => env.params().variant,
+        }
+    }
+
+    /// Where Goal's kick-to sends the ball (the default for Platform, which has no kick).
+    pub fn kick_target(&self) -> KickTarget {
+        match self {
+            RecordingEnv::Goal(env) => env.params().kick_target,
+            RecordingEnv::Platform(_) => KickTarget::default(),
+        }
+    }
+
+    /// The environment, as the common [`Env`] contract.
+    pub fn env_mut(&mut self) -> &mut dyn Env {
+        match self {
+            RecordingEnv::Goal(env) => env,
+            RecordingEnv::Platform(env) => env,
+        }
+    }
+
+    /// Switches the per-frame recorder on or off.
+    pub fn record_frames(&mut self, on: bool) {
+        match self {
+            RecordingEnv::Goal(env) => env.record_frames(on),
+            RecordingEnv::Platform(env) => env.record_frames(on),
+        }
+    }
+
+    /// The raw states of the last step's frames, flattened.
+    pub fn recorded_frames(&self) -> &[f64] {
+        match self {
+            RecordingEnv::Goal(env) => env.recorded_frames(),
+            RecordingEnv::Platform(env) => env.recorded_frames(),
+        }
+    }
+
+    /// Starts an episode from the raw state `raw` (Goal: 14 values and `time` 0; Platform: 8).
+    pub fn reset_to_raw(&mut self, raw: &[f64], time: u32) -> Result<(), RenderError> {
+        let env_error = |source| RenderError::Env { step: 0, source };
+        match self {
+            RecordingEnv::Goal(env) => {
+                env.reset_to(GoalState::from_raw(raw, time).map_err(env_error)?).map_err(env_error)?;
+            }
+            RecordingEnv::Platform(env) => {
+                env.reset_to(PlatformState::from_raw(raw).map_err(env_error)?).map_err(env_error)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One decision of a recorded episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decision {
+    /// The discrete action.
+    pub action: usize,
+    /// The parameters as the simulator executed them.
+    pub params: Vec<f64>,
+    /// The step's reward.
+    pub reward: f64,
+    /// Simulator frames the step ran.
+    pub frames: u32,
+    /// The raw state before the step.
+    pub state_before: Vec<f64>,
+}
+
+/// A recorded episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The domain.
+    pub domain: Domain,
+    /// The variant.
+    pub variant: Variant,
+    /// Goal's kick-to target rule (how to draw kick-to targets).
+    pub kick_target: KickTarget,
+    /// The decisions, in order.
+    pub decisions: Vec<Decision>,
+    /// The raw state of every frame, flattened: the initial state (frame 0), then the state
+    /// after each simulated frame of each decision in order.
+    pub frames: Vec<f64>,
+    /// How the episode ended (`goal`, `caught`, `gap1`, …), if it did.
+    pub outcome: Option<String>,
+}
+
+impl Trajectory {
+    /// Values per frame (the domain's raw state length).
+    pub fn state_dim(&self) -> usize {
+        state_dim(self.domain)
+    }
+
+    /// The number of frames: the initial state plus every simulated frame.
+    pub fn frame_count(&self) -> usize {
+        self.frames.len() / self.state_dim()
+    }
+
+    /// The raw state of frame `i`.
+    pub fn frame(&self, i: usize) -> Option<&[f64]> {
+        let dim = self.state_dim();
+        self.frames.get(i * dim..(i + 1) * dim)
+    }
+
+    /// Every frame's raw state, in order.
+    pub fn frame_states(&self) -> impl Iterator<Item = &[f64]> {
+        self.frames.chunks_exact(self.state_dim())
+    }
+
+    /// For every frame, the index of the decision that produced it (`None` for frame 0).
+    pub fn frame_decisions(&self) -> impl Iterator<Item = Option<usize>> + '_ {
+        let per_decision = self.decisions.iter().enumerate().flat_map(|(i, d)| (0..d.frames).map(move |_| Some(i)));
+        std::iter::once(None).chain(per_decision)
+    }
+
+    /// The sum of the rewards.
+    pub fn total_return(&self) -> f64 {
+        self.decisions.iter().map(|d| d.reward).sum()
+    }
+
+    /// The name of action `a` in this domain.
+    pub fn action_name(&self, a: usize) -> &'static str {
+        action_name(self.domain, a)
+    }
+
+    /// Writes one CSV row per frame to `path`: `frame,step,action,reward`, then the raw state's
+    /// fields (`player_x`, …). Frame 0 is the initial state, with empty step, action and reward;
+    /// the reward is given on the last frame of each decision only.
+    pub fn write_csv(&self, path: &Path) -> Result<(), RenderError> {
+        let file = File::create(path).map_err(|e| RenderError::io(path, e))?;
+        let mut out = BufWriter::new(file);
+        self.write_csv_to(&mut out).and_then(|()| out.flush()).map_err(|e| RenderError::io(PathBuf::from(path), e))
+    }
+
+    fn write_csv_to(&self, out: &mut impl Write) -> std::io::Result<()> {
+        let fields = state_fields(self.domain).iter().map(|f| f.replace(' ', "_")).collect::<Vec<_>>();
+        writeln!(out, "frame,step,action,reward,{}", fields.join(","))?;
+        let mut states = self.frame_states();
+        if let Some(initial) = states.next() {
+            write_csv_row(out, 0, ",,", initial)?;
+        }
+        let mut frame = 1;
+        for (i, d) in self.decisions.iter().enumerate() {
+            for k in 1..=d.frames {
+                let Some(state) = states.next() else { return Ok(()) };
+                let reward = if k == d.frames { d.reward.to_string() } else { String::new() };
+                write_csv_row(out, frame, &format!("{i},{},{reward}", self.action_name(d.action)), state)?;
+                frame += 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One CSV row: the frame number, the decision columns (already joined) and the state.
+fn write_csv_row(out: &mut impl Write, frame: usize, decision: &str, state: &[f64]) -> std::io::Result<()> {
+    write!(out, "{frame},{decision}")?;
+    for v in state {
+        write!(out, ",{v}")?;
+    }
+    writeln!(out)
+}
+
+/// The raw state length of `domain`.
+pub fn state_dim(domain: Domain) -> usize {
+    match domain {
+        Domain::Goal => goal::STATE_DIM,
+        Domain::Platform => platform::STATE_DIM,
+    }
+}
+
+/// The raw state's field names of `domain`.
+pub fn state_fields(domain: Domain) -> &'static [&'static str] {
+    match domain {
+        Domain::Goal => &goal::STATE_FIELDS,
+        Domain::Platform => &platform::STATE_FIELDS,
+    }
+}
+
+/// The name of action `a` of `domain` (`?` for an unknown index).
+pub fn action_name(domain: Domain, a: usize) -> &'static str {
+    const GOAL: [&str; 3] = ["kick-to", "shoot-goal-left", "shoot-goal-right"];
+    const PLATFORM: [&str; 3] = ["run", "hop", "leap"];
+    let names = match domain {
+        Domain::Goal => &GOAL,
+        Domain::Platform => &PLATFORM,
+    };
+    names.get(a).copied().unwrap_or("?")
+}
+
+/// Resets `env` with `seed` (or continuing its stream, if `None`) and records one episode,
+/// acting with `policy` on each observation, until the episode ends or [`MAX_DECISIONS`].
+pub fn record_episode<N: Noise>(
+    env: &mut RecordingEnv<N>,
+    seed: Option<u64>,
+    mut policy: impl FnMut(&[f64]) -> ParamAction,
+) -> Result<Trajectory, RenderError> {
+    env.env_mut().reset(seed);
+    record_from_current(env, |obs| Some(policy(obs)))
+}
+
+/// Records the episode of `golden` (a golden-format or replay-format episode): from its initial
+/// state, with its recorded parameters and its recorded (or zero) noise.
+pub fn from_golden(golden: &GoldenEpisode) -> Result<Trajectory, RenderError> {
+    match golden.noise_mode {
+        NoiseMode::Zero => record_golden(golden, ZeroNoise),
+        NoiseMode::Recorded => {
+            let draws = golden.steps.iter().map(|s| s.noise.clone().unwrap_or_default()).collect();
+            record_golden(golden, ReplayNoise::new(draws))
+        }
+    }
+}
+
+fn record_golden<N: Noise>(golden: &GoldenEpisode, noise: N) -> Result<Trajectory, RenderError> {
+    // Platform's golden episodes carry their own truncation flag; no extra limit applies.
+    let mut env = RecordingEnv::new(golden.domain, golden.variant, None, noise);
+    env.reset_to_raw(&golden.initial_state.state, golden.initial_state.time)?;
+    let mut steps = golden.steps.iter();
+    record_from_current(&mut env, |_| {
+        steps.next().map(|s| ParamAction::new(s.action, s.input_params().unwrap_or_default().to_vec()))
+    })
+}
+
+/// Records from the current state until the episode ends or `policy` returns `None`.
+fn record_from_current<N: Noise>(
+    env: &mut RecordingEnv<N>,
+    mut policy: impl FnMut(&[f64]) -> Option<ParamAction>,
+) -> Result<Trajectory, RenderError> {
+    env.record_frames(true);
+    let limit = env.env_mut().max_episode_steps().map_or(MAX_DECISIONS, |n| n as usize).min(MAX_DECISIONS);
+    let mut trajectory = Trajectory {
+        domain: env.domain(),
+        variant: env.variant(),
+        kick_target: env.kick_target(),
+        decisions: Vec::new(),
+        frames: env.env_mut().state().to_vec(),
+        outcome: None,
+    };
+    for step in 0..limit {
+        let Some(action) = policy(env.env_mut().observation()) else { break };
+        let state_before = env.env_mut().state().to_vec();
+        let result = env.env_mut().step(&action).map_err(|source| RenderError::Env { step, source })?;
+        let (reward, frames, done, params) = (result.reward, result.frames, result.done(), result.executed.to_vec());
+        trajectory.decisions.push(Decision { action: action.index, params, reward, frames, state_before });
+        trajectory.frames.extend_from_slice(env.recorded_frames());
+        if done {
+            break;
+        }
+    }
+    trajectory.outcome = env.env_mut().outcome().map(|o| o.label.to_owned());
+    env.record_frames(false);
+    Ok(trajectory)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn platform_runs() -> Trajectory {
+        let mut env = RecordingEnv::from_seed(Domain::Platform, Variant::GymPort, Some(200), 1);
+        record_episode(&mut env, Some(1), |_| ParamAction::new(0, vec![30.0])).unwrap()
+    }
+
+    #[test]
+    fn frames_are_the_initial_state_plus_every_simulated_frame() {
+        let t = platform_runs();
+        let simulated: u32 = t.decisions.iter().map(|d| d.frames).sum();
+        assert_eq!(t.frame_count(), 1 + simulated as usize);
+        assert_eq!(t.frame(0).unwrap(), &[0.0, 40.0, 0.0, 0.0, 230.0, -30.0, 730.0, -30.0]);
+        assert_eq!(t.frame_decisions().count(), t.frame_count());
+        assert_eq!(t.decisions[0].frames, 20);
+        assert!(t.outcome.is_some());
+    }
+
+    #[test]
+    fn csv_has_one_row_per_frame_and_rewards_on_last_frames() {
+        let t = platform_runs();
+        let mut out = Vec::new();
+        t.write_csv_to(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), t.frame_count() + 1);
+        assert!(lines[0].starts_with("frame,step,action,reward,player_x,player_y"));
+        assert_eq!(lines[1], "0,,,,0,40,0,0,230,-30,730,-30");
+        assert!(lines[2].starts_with("1,0,run,,"));
+        let reward = t.decisions[0].reward.to_string();
+        assert!(lines[21].starts_with(&format!("20,0,run,{reward},")), "{}", lines[21]);
+    }
+
+    #[test]
+    fn action_names_cover_both_domains() {
+        assert_eq!(action_name(Domain::Goal, 0), "kick-to");
+        assert_eq!(action_name(Domain::Platform, 2), "leap");
+        assert_eq!(action_name(Domain::Platform, 7), "?");
+    }
+}
