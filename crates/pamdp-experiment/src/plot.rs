@@ -9,11 +9,10 @@
 use std::collections::BTreeMap;
 use std::fmt::Display;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
+use pamdp_render::font::{FONT_FAMILY, ensure_font_registered as register_bundled_font};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
 
 use crate::ExperimentError;
 
@@ -48,10 +47,6 @@ pub struct Figure {
 
 /// The image size in pixels, for both the PNG and the SVG.
 const SIZE: (u32, u32) = (1000, 600);
-/// The family name the bundled font is registered under; every text uses it.
-const FONT_FAMILY: &str = "DejaVu Sans";
-/// The bundled font (repository `assets/fonts`).
-const FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 /// Curves with more points than this are thinned for drawing.
 const MAX_DRAWN_POINTS: usize = 2000;
 /// Curves with at most this many drawn points also get a marker at each point.
@@ -121,9 +116,7 @@ fn plot_error(path: &Path, message: impl Into<String>) -> ExperimentError {
 
 /// Registers the bundled font with plotters, once per process.
 fn ensure_font_registered(png: &Path) -> Result<(), ExperimentError> {
-    static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let registered = *REGISTERED.get_or_init(|| register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES).is_ok());
-    if registered { Ok(()) } else { Err(plot_error(png, "the bundled DejaVu Sans font could not be loaded")) }
+    register_bundled_font().map_err(|e| plot_error(png, e.to_string()))
 }
 
 /// Everything needed to draw a figure, checked and in data coordinates.

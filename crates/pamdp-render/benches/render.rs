@@ -1,1 +1,52 @@
-fn main() {}
+//! Rendering speed: `rgb_array` of one frame at the default size, and a 200-frame episode to
+//! GIF, for both domains.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use pamdp_core::ParamAction;
+use pamdp_domains::{Domain, Variant};
+use pamdp_render::{FrameRenderer, RecordingEnv, Trajectory, record_episode, write_gif};
+
+/// An episode of `domain` cut to its first 200 frames (repeated decisions, seed 7).
+fn episode_of_200_frames(domain: Domain) -> Trajectory {
+    let mut env = RecordingEnv::from_seed(domain, Variant::GymPort, Some(200), 7);
+    let mut t =
+        Trajectory { frames: Vec::new(), ..record_episode(&mut env, Some(7), |_| first_action(domain)).unwrap() };
+    while t.frame_count() < 200 {
+        let more = record_episode(&mut env, None, |_| first_action(domain)).unwrap();
+        t.decisions.extend(more.decisions);
+        t.frames.extend(more.frames);
+    }
+    t.frames.truncate(200 * t.state_dim());
+    t
+}
+
+fn first_action(domain: Domain) -> ParamAction {
+    match domain {
+        Domain::Goal => ParamAction::new(0, vec![12.0, 0.0]),
+        Domain::Platform => ParamAction::new(0, vec![20.0]),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let dir = tempfile::tempdir().unwrap();
+    for domain in Domain::ALL {
+        let t = episode_of_200_frames(domain);
+        let mut renderer = FrameRenderer::for_domain(domain);
+        let state = t.frame(100).unwrap().to_vec();
+        c.bench_function(&format!("{domain}/rgb_array"), |b| {
+            b.iter(|| black_box(renderer.rgb_array(domain, black_box(&state)).unwrap()[0]))
+        });
+        let path = dir.path().join(format!("{domain}.gif"));
+        let size = renderer.size();
+        c.bench_function(&format!("{domain}/gif_200_frames"), |b| b.iter(|| write_gif(&t, &path, size).unwrap()));
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10);
+    targets = bench
+}
+criterion_main!(benches);

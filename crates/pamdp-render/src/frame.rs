@@ -59,7 +59,12 @@ impl FrameRenderer {
     }
 
     /// The frame of `state` with `caption` in its caption strip.
-    pub fn rgb_array_with_caption(&mut self, domain: Domain, state: &[f64], caption: &str) -> Result<&[u8], RenderError> {
+    pub fn rgb_array_with_caption(
+        &mut self,
+        domain: Domain,
+        state: &[f64],
+        caption: &str,
+    ) -> Result<&[u8], RenderError> {
         self.draw(domain, state, Some(caption))
     }
 
@@ -77,7 +82,9 @@ impl FrameRenderer {
             Domain::Platform => platform::draw_entities(&painter, &PlatformPositions::from_raw(state)),
         };
         let captioned = drawn.and_then(|()| caption.map_or(Ok(()), |text| painter.caption(text)));
-        captioned.and_then(|()| area.present().map_err(|e| e.to_string())).map_err(|e| RenderError::draw("a frame", e))?;
+        captioned
+            .and_then(|()| area.present().map_err(|e| e.to_string()))
+            .map_err(|e| RenderError::draw("a frame", e))?;
         drop(area);
         Ok(&self.buffer)
     }
@@ -135,7 +142,10 @@ mod tests {
         assert_eq!(renderer.rgb_array(Domain::Platform, &state).unwrap().len(), 3 * 100 * 90);
         let caption_pixel = 3 * (100 * 89 + 50);
         let rgb = renderer.rgb_array(Domain::Platform, &state).unwrap();
-        assert_eq!(&rgb[caption_pixel..caption_pixel + 3], &[CAPTION_BACKGROUND.0, CAPTION_BACKGROUND.1, CAPTION_BACKGROUND.2]);
+        assert_eq!(
+            &rgb[caption_pixel..caption_pixel + 3],
+            &[CAPTION_BACKGROUND.0, CAPTION_BACKGROUND.1, CAPTION_BACKGROUND.2]
+        );
     }
 
     #[test]

@@ -109,8 +109,13 @@ impl<W: Write> GifWriter<W> {
     /// Appends one frame of packed RGB pixels, shown for `delay_cs` hundredths of a second.
     pub fn write_rgb(&mut self, rgb: &[u8], delay_cs: u16) -> Result<(), EncodingError> {
         Palette::shared().map_rgb(rgb, &mut self.indices);
-        let frame =
-            Frame { width: self.width, height: self.height, delay: delay_cs, buffer: Cow::Borrowed(&self.indices), ..Frame::default() };
+        let frame = Frame {
+            width: self.width,
+            height: self.height,
+            delay: delay_cs,
+            buffer: Cow::Borrowed(&self.indices),
+            ..Frame::default()
+        };
         self.encoder.write_frame(&frame)
     }
 

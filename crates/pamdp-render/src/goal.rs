@@ -97,7 +97,10 @@ pub fn draw_entities<DB: DrawingBackend>(p: &Painter<'_, DB>, state: &GoalPositi
     p.disc(state.player, PLAYER.size, 3, PLAYER_BLUE)?;
     let (x, y) = state.player;
     let (c, s) = (state.orientation.cos(), state.orientation.sin());
-    let nose = [(x + 0.55 * PLAYER.size * c, y + 0.55 * PLAYER.size * s), (x + 1.5 * PLAYER.size * c, y + 1.5 * PLAYER.size * s)];
+    let nose = [
+        (x + 0.55 * PLAYER.size * c, y + 0.55 * PLAYER.size * s),
+        (x + 1.5 * PLAYER.size * c, y + 1.5 * PLAYER.size * s),
+    ];
     p.path(nose, LINE_WHITE.stroke_width(2))?;
     p.circle(state.ball, BALL.size * 1.25, 3, INK.filled())?;
     p.disc(state.ball, BALL.size, 2, BALL_WHITE)

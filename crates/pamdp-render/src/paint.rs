@@ -133,7 +133,14 @@ impl<'a, DB: DrawingBackend> Painter<'a, DB> {
     }
 
     /// Text with its top-left corner at a world point shifted by `offset` pixels.
-    pub fn label(&self, text: &str, (x, y): (f64, f64), offset: (i32, i32), size: f64, colour: RGBColor) -> PaintResult {
+    pub fn label(
+        &self,
+        text: &str,
+        (x, y): (f64, f64),
+        offset: (i32, i32),
+        size: f64,
+        colour: RGBColor,
+    ) -> PaintResult {
         let (px, py) = self.view.to_pixel(x, y);
         self.text(text, (px + offset.0, py + offset.1), size, colour)
     }

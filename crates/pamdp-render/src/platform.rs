@@ -66,7 +66,7 @@ pub fn draw_level<DB: DrawingBackend>(p: &Painter<'_, DB>) -> PaintResult {
 fn draw_flag<DB: DrawingBackend>(p: &Painter<'_, DB>) -> PaintResult {
     let x = RIGHT_BOUND - 3.0;
     p.path([(x, GROUND), (x, GROUND + 60.0)], INK.stroke_width(2))?;
-    let flag = vec![(x, GROUND + 60.0), (x - 22.0, GROUND + 52.0), (x, GROUND + 44.0)];
+    let flag = [(x, GROUND + 60.0), (x - 22.0, GROUND + 52.0), (x, GROUND + 44.0)];
     let pixels: Vec<(i32, i32)> = flag.iter().map(|&(fx, fy)| p.view.to_pixel(fx, fy)).collect();
     p.polygon(pixels, MARKER_YELLOW)
 }

@@ -40,9 +40,7 @@ impl<N: Noise> RecordingEnv<N> {
     pub fn new(domain: Domain, variant: Variant, max_steps: Option<u32>, noise: N) -> Self {
         match domain {
             Domain::Goal => RecordingEnv::Goal(GoalEnv::new(GoalParams::for_variant(variant), noise)),
-            Domain::Platform => {
-                RecordingEnv::Platform(PlatformEnv::new(PlatformParams { variant, max_steps }, noise))
-            }
+            Domain::Platform => RecordingEnv::Platform(PlatformEnv::new(PlatformParams { variant, max_steps }, noise)),
         }
     }
 

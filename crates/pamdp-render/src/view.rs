@@ -19,7 +19,8 @@ pub const GOAL_DEFAULT_SIZE: (u32, u32) = (360, 440);
 pub const PLATFORM_DEFAULT_SIZE: (u32, u32) = (720, 200);
 
 /// The world rectangle Goal shows: the attacking half, its lines and the net, with a margin.
-const GOAL_WORLD: WorldRect = WorldRect { x_min: -1.0, x_max: NET_BACK_X + 1.0, y_min: -HALF_PITCH_WIDTH - 1.0, y_max: HALF_PITCH_WIDTH + 1.0 };
+const GOAL_WORLD: WorldRect =
+    WorldRect { x_min: -1.0, x_max: NET_BACK_X + 1.0, y_min: -HALF_PITCH_WIDTH - 1.0, y_max: HALF_PITCH_WIDTH + 1.0 };
 
 /// The world rectangle Platform shows: the level from the start to the goal, the platforms'
 /// 40 units of height, the highest hops and a little of the void below.

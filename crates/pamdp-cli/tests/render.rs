@@ -1,0 +1,81 @@
+//! `pamdp render` end to end: both sources write the four files and list them; bad input
+//! fails with a message.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn pamdp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pamdp")).args(args).output().expect("the pamdp binary runs")
+}
+
+fn golden(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/golden").join(name)
+}
+
+fn check_files(out: &Output, dir: &Path) {
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    for name in ["episode.png", "episode.svg", "episode.gif", "trajectory.csv"] {
+        let path = dir.join(name);
+        assert!(path.is_file(), "{name} missing");
+        assert!(stdout.contains(&path.display().to_string()), "{name} not listed in:\n{stdout}");
+    }
+}
+
+#[test]
+fn render_from_a_replay_writes_and_lists_the_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = golden("platform.jsonl");
+    let out = pamdp(&[
+        "render",
+        "--replay",
+        file.to_str().unwrap(),
+        "--episode",
+        "1",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--size",
+        "360x120",
+    ]);
+    check_files(&out, dir.path());
+    let gif = image::open(dir.path().join("episode.gif")).unwrap();
+    assert_eq!((gif.width(), gif.height()), (360, 120));
+}
+
+#[test]
+fn render_from_a_preset_writes_and_lists_the_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = pamdp(&[
+        "render",
+        "--preset",
+        "goal-qpamdp1-orig",
+        "--seed",
+        "2",
+        "--sampled",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    check_files(&out, dir.path());
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("goal episode:"));
+}
+
+#[test]
+fn bad_sources_fail_with_a_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = golden("goal.jsonl");
+    let out = pamdp(&[
+        "render",
+        "--replay",
+        file.to_str().unwrap(),
+        "--episode",
+        "5000",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no episode 5000"));
+    let out = pamdp(&["render", "--preset", "no-such-preset", "--out", dir.path().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = pamdp(&["render", "--out", dir.path().to_str().unwrap()]);
+    assert!(!out.status.success());
+}
