@@ -107,6 +107,9 @@ fn goal_entities_are_drawn_where_the_view_puts_them() {
     let (player, keeper, ball) = ((4.0, -9.0), (16.0, 6.0), (9.0, 11.0));
     [state[0], state[1], state[5], state[6], state[10], state[11]] =
         [player.0, player.1, keeper.0, keeper.1, ball.0, ball.1];
+    // The documented transform at 360×440: 13.0625 px per unit, the world's left edge
+    // (x = -1) at column 20.375, its top (y = 16) at row 0.
+    assert_eq!(view.to_pixel(player.0, player.1), (86, 327));
     let rgb = renderer.rgb_array(Domain::Goal, &state).unwrap().to_vec();
     for ((x, y), colour, name) in
         [(player, PLAYER_BLUE, "player"), (keeper, OPPONENT_RED, "keeper"), (ball, BALL_WHITE, "ball")]
