@@ -7,6 +7,7 @@ pub mod merge;
 pub mod plot;
 pub mod presets;
 pub mod progress;
+pub mod render;
 pub mod replay;
 pub mod reproduce;
 pub mod run;
