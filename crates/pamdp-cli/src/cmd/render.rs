@@ -8,27 +8,33 @@ use anyhow::{Context, Result, anyhow, bail};
 use pamdp_core::ParamAction;
 use pamdp_core::seed::{derive_seed, rng_from_seed};
 use pamdp_domains::replay::parse_episode;
-use pamdp_linear::LinearAgent;
+use pamdp_linear::{EnvSpec, LinearAgent, SavedAgent};
 use pamdp_linear::presets;
 use pamdp_render::{RecordingEnv, RenderOptions, Trajectory, check_size, from_golden, record_episode, render_episode};
 
 /// Options of `pamdp render`.
 #[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("source").required(true).args(["agent", "preset", "replay"])))]
 pub struct Args {
+    /// Draw an episode of this saved agent (`train --save`, `run --save-agents`).
+    #[arg(long, value_name = "FILE.json")]
+    agent: Option<PathBuf>,
+    /// Draw an episode of this built-in preset's initial policy (see `pamdp presets`).
+    #[arg(long, value_name = "NAME")]
+    preset: Option<String>,
     /// Draw an episode of this golden-format (or `pamdp replay` output) JSON Lines file.
-    #[arg(long, value_name = "FILE.jsonl", required_unless_present = "preset", conflicts_with = "preset")]
+    #[arg(long, value_name = "FILE.jsonl")]
     replay: Option<PathBuf>,
     /// Which episode of --replay, counting from 0.
     #[arg(long, value_name = "K", default_value_t = 0, requires = "replay")]
     episode: usize,
-    /// Draw an episode of this built-in preset's initial policy (see `pamdp presets`).
-    #[arg(long, value_name = "NAME")]
-    preset: Option<String>,
-    /// The environment's seed for --preset (the sampled policy's generator is derived from it).
-    #[arg(long, default_value_t = 0, requires = "preset")]
+    /// The environment's seed for --agent and --preset (the sampled policy's generator is
+    /// derived from it).
+    #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Sample actions from the preset's policy (τ = 1) instead of acting greedily.
-    #[arg(long, requires = "preset")]
+    /// Sample actions from the policy (softmax τ = 1 and Gaussian parameters) instead of acting
+    /// greedily (τ = 0, Σ = 0).
+    #[arg(long)]
     sampled: bool,
     /// The directory to write episode.png, episode.svg, episode.gif and trajectory.csv into.
     #[arg(long, value_name = "DIR")]
@@ -48,6 +54,15 @@ pub enum Source {
         /// The episode.
         episode: usize,
     },
+    /// A saved agent on a freshly seeded environment.
+    Agent {
+        /// The agent file.
+        file: PathBuf,
+        /// The environment's seed.
+        seed: u64,
+        /// Whether to sample (τ = 1) rather than act greedily.
+        sampled: bool,
+    },
     /// A preset's initial policy on a freshly seeded environment.
     Preset {
         /// The preset's name.
@@ -62,10 +77,12 @@ pub enum Source {
 impl Args {
     /// The source the options name.
     fn source(&self) -> Result<Source> {
-        match (&self.replay, &self.preset) {
-            (Some(file), None) => Ok(Source::Replay { file: file.clone(), episode: self.episode }),
-            (None, Some(name)) => Ok(Source::Preset { name: name.clone(), seed: self.seed, sampled: self.sampled }),
-            _ => bail!("give exactly one of --replay FILE and --preset NAME"),
+        let (seed, sampled) = (self.seed, self.sampled);
+        match (&self.agent, &self.preset, &self.replay) {
+            (Some(file), None, None) => Ok(Source::Agent { file: file.clone(), seed, sampled }),
+            (None, Some(name), None) => Ok(Source::Preset { name: name.clone(), seed, sampled }),
+            (None, None, Some(file)) => Ok(Source::Replay { file: file.clone(), episode: self.episode }),
+            _ => bail!("give exactly one of --agent FILE, --preset NAME and --replay FILE"),
         }
     }
 }
@@ -93,7 +110,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 pub fn record(source: &Source) -> Result<Trajectory> {
     match source {
         Source::Replay { file, episode } => record_replay(file, *episode),
-        Source::Preset { name, seed, sampled } => record_preset(name, *seed, *sampled),
+        Source::Agent { file, seed, sampled } => {
+            let saved = SavedAgent::load(file)?;
+            let agent = saved.to_agent().with_context(|| format!("{}", file.display()))?;
+            record_agent(agent, &saved.preset.env, *seed, *sampled)
+        }
+        Source::Preset { name, seed, sampled } => {
+            let preset = presets::by_name(name)?;
+            let agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)
+                .with_context(|| format!("preset `{name}`"))?;
+            record_agent(agent, &preset.env, *seed, *sampled)
+        }
     }
 }
 
@@ -110,11 +137,8 @@ fn record_replay(file: &PathBuf, episode: usize) -> Result<Trajectory> {
     from_golden(&golden).with_context(|| format!("{name}, episode {episode}"))
 }
 
-fn record_preset(name: &str, seed: u64, sampled: bool) -> Result<Trajectory> {
-    let preset = presets::by_name(name)?;
-    let mut agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)
-        .with_context(|| format!("preset `{name}`"))?;
-    let spec = &preset.env;
+/// One episode of `agent` on the environment `spec` seeded with `seed`.
+fn record_agent(mut agent: LinearAgent, spec: &EnvSpec, seed: u64, sampled: bool) -> Result<Trajectory> {
     let mut env = RecordingEnv::from_seed(spec.domain, spec.variant, spec.max_steps, seed);
     let mut rng = rng_from_seed(derive_seed(seed, "render-agent", 0));
     let policy = |obs: &[f64]| -> ParamAction {
