@@ -79,3 +79,40 @@ fn bad_sources_fail_with_a_message() {
     let out = pamdp(&["render", "--out", dir.path().to_str().unwrap()]);
     assert!(!out.status.success());
 }
+
+#[test]
+fn render_from_a_saved_agent_in_both_modes_on_both_domains() {
+    for preset in ["goal-fixed-sarsa-orig", "platform-fixed-sarsa-orig"] {
+        render_saved_agent(preset);
+    }
+}
+
+fn render_saved_agent(preset: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let agent = dir.path().join("agent.json");
+    let out = pamdp(&["train", "--preset", preset, "--episodes", "200", "--save", agent.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for (mode, extra) in [("greedy", None), ("sampled", Some("--sampled"))] {
+        let target = dir.path().join(mode);
+        let mut args =
+            vec!["render", "--agent", agent.to_str().unwrap(), "--seed", "4", "--out", target.to_str().unwrap()];
+        args.extend(extra);
+        check_files(&pamdp(&args), &target);
+        let again = dir.path().join(format!("{mode}-again"));
+        let mut args2 = args.clone();
+        let last = args2.len() - usize::from(extra.is_some()) - 1;
+        args2[last] = again.to_str().unwrap();
+        check_files(&pamdp(&args2), &again);
+        assert_eq!(
+            std::fs::read(target.join("trajectory.csv")).unwrap(),
+            std::fs::read(again.join("trajectory.csv")).unwrap(),
+            "{preset} {mode}: the same seed draws the same episode"
+        );
+    }
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, "{\"format\": \"pamdp-agent\", \"format_version\": 9}").unwrap();
+    let out = pamdp(&["render", "--agent", bad.to_str().unwrap(), "--out", dir.path().join("x").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("bad.json") && stderr.contains("newer"), "{stderr}");
+}

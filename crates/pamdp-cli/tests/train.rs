@@ -107,7 +107,15 @@ fn train_refuses_bad_requests_readably() {
 fn train_saves_a_loadable_agent() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("agent.json");
-    let out = pamdp(&["train", "--preset", "platform-fixed-sarsa-orig", "--episodes", "300", "--save", path.to_str().unwrap()]);
+    let out = pamdp(&[
+        "train",
+        "--preset",
+        "platform-fixed-sarsa-orig",
+        "--episodes",
+        "300",
+        "--save",
+        path.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let saved: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(saved["format"], "pamdp-agent");

@@ -8,8 +8,8 @@ use anyhow::{Context, Result, anyhow, bail};
 use pamdp_core::ParamAction;
 use pamdp_core::seed::{derive_seed, rng_from_seed};
 use pamdp_domains::replay::parse_episode;
-use pamdp_linear::{EnvSpec, LinearAgent, SavedAgent};
 use pamdp_linear::presets;
+use pamdp_linear::{EnvSpec, LinearAgent, SavedAgent};
 use pamdp_render::{RecordingEnv, RenderOptions, Trajectory, check_size, from_golden, record_episode, render_episode};
 
 /// Options of `pamdp render`.
