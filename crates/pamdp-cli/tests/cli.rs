@@ -143,3 +143,16 @@ fn demo_summarises_every_domain_and_variant() {
         assert!(stdout.contains(row), "{stdout}");
     }
 }
+
+#[test]
+fn a_missing_file_is_named_once_with_its_reason() {
+    for args in
+        [&["run", "/nonexistent/x.toml"][..], &["render", "--agent", "/nonexistent/a.json", "--out", "/tmp/unused"]]
+    {
+        let out = pamdp(args);
+        assert_eq!(out.status.code(), Some(2));
+        let stderr = text(&out.stderr);
+        assert_eq!(stderr.matches("No such file or directory").count(), 1, "{stderr}");
+        assert!(stderr.starts_with("error: /nonexistent/"), "{stderr}");
+    }
+}
