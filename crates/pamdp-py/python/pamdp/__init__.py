@@ -1,0 +1,46 @@
+"""pamdp: the parameterized-action benchmarks of Masson, Ranchod & Konidaris (AAAI 2016).
+
+Importing the package registers four Gymnasium environments::
+
+    import gymnasium as gym
+    import pamdp
+
+    env = gym.make("pamdp/Platform-v0", action_format="oneof", render_mode="rgb_array")
+
+``pamdp/Goal-v0`` and ``pamdp/Platform-v0`` follow the gym ports (gym-goal, gym-platform);
+``pamdp/Goal-orig-v0`` and ``pamdp/Platform-orig-v0`` the paper author's original code.
+See :mod:`pamdp.envs` for the spaces.
+"""
+
+from gymnasium.envs.registration import register, registry
+
+from pamdp._core import CoreEnv, Error, ReplayMismatch, ResetNeeded
+from pamdp.envs import GoalEnv, PamdpEnv, PlatformEnv
+
+__all__ = ["ENV_IDS", "Error", "GoalEnv", "PamdpEnv", "PlatformEnv", "ReplayMismatch", "ResetNeeded"]
+
+ENV_IDS = (
+    "pamdp/Goal-v0",
+    "pamdp/Platform-v0",
+    "pamdp/Goal-orig-v0",
+    "pamdp/Platform-orig-v0",
+)
+"""The registered environment ids."""
+
+
+def _register_all() -> None:
+    for env_id in ENV_IDS:
+        if env_id in registry:
+            continue
+        name = env_id.split("/")[1].split("-")[0]
+        variant = "original" if "-orig-" in env_id else "gym-port"
+        register(
+            id=env_id,
+            entry_point=f"pamdp.envs:{name}Env",
+            kwargs={"variant": variant},
+            # The core's limit: Goal's 100th decision (also its own terminal), Platform's 200.
+            max_episode_steps=CoreEnv(name.lower(), variant).max_episode_steps,
+        )
+
+
+_register_all()

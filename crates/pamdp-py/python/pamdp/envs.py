@@ -1,0 +1,182 @@
+"""Gymnasium environments for the paper's two domains, simulated by the Rust core.
+
+Observations are ``Box(float32)`` vectors; their bounds come from the Rust core (``±inf``
+where a value is unbounded):
+
+* Goal (both variants): the 14 raw state values
+  ``[px, py, pvx, pvy, pθ, kx, ky, kvx, kvy, kθ, bx, by, bvx, bvy]`` — player, keeper and
+  ball position and velocity, player and keeper orientation.
+* Platform ``gym-port``: the 9 scaled features of the gym port, each in ``[0, 1]``.
+* Platform ``original``: the 4 raw values ``[x, vx, enemy x, enemy dx]``.
+
+Actions are ``(index, parameters)``. With ``action_format="tuple"`` (the default, as
+gym-goal and gym-platform) the action space is
+``Tuple(Discrete(k), Tuple(Box_0, …, Box_{k-1}))`` and only the chosen action's box is read;
+with ``"oneof"`` it is ``OneOf((Box_0, …, Box_{k-1}))`` and actions are ``(index, params)``.
+``step`` accepts both forms whatever the space. Parameters outside the box are handled as the
+variant does (clipped by the gym port); non-finite ones raise ``ValueError``.
+
+``step``'s ``info`` holds ``frames`` (simulator frames the decision ran), ``executed_params``
+(the parameters as executed) and, once the episode ends, ``outcome``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from pamdp import _core
+
+ACTION_FORMATS = ("tuple", "oneof")
+"""The accepted values of ``action_format``."""
+
+_SEED_LIMIT = 2**63
+"""Seeds drawn for an unseeded first reset lie below this."""
+
+
+class PamdpEnv(gym.Env):
+    """A parameterized-action environment backed by :class:`pamdp._core.CoreEnv`."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+
+    def __init__(
+        self,
+        domain: str,
+        variant: str = "gym-port",
+        action_format: str = "tuple",
+        render_mode: str | None = None,
+    ) -> None:
+        if action_format not in ACTION_FORMATS:
+            raise ValueError(f"action_format must be one of {ACTION_FORMATS}, got {action_format!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.core = _core.CoreEnv(domain, variant)
+        self.action_format = action_format
+        self.render_mode = render_mode
+        self._boxes = tuple(
+            spaces.Box(np.asarray(low, np.float32), np.asarray(high, np.float32), dtype=np.float32)
+            for low, high in self.core.param_bounds
+        )
+        low, high = self.core.observation_bounds
+        self.observation_space = spaces.Box(np.asarray(low, np.float32), np.asarray(high, np.float32), dtype=np.float32)
+        self.action_space = self._make_action_space()
+        self._seeded = False
+
+    @property
+    def action_names(self) -> list[str]:
+        """The discrete actions' names, in index order."""
+        return self.core.action_names
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
+        """Starts an episode; ``seed`` reseeds the simulator, ``None`` continues its stream.
+
+        ``options`` is accepted for the Gymnasium API and must be ``None`` or empty.
+        """
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"reset takes no options, got {sorted(options)}")
+        if seed is None and not self._seeded:
+            seed = int(self.np_random.integers(_SEED_LIMIT))
+        self._seeded = self._seeded or seed is not None
+        return self._obs(self.core.reset(seed)), {}
+
+    def reset_to_state(self, state: Any, noise: list[list[float]] | None = None) -> tuple[np.ndarray, dict]:
+        """Starts an episode from the raw simulator ``state`` (the golden files' layout).
+
+        ``noise`` lists the unit draws each step consumes (``golden-format.md``); ``None``
+        runs the noise-free dynamics. A step whose draws do not fit raises
+        :class:`pamdp.ReplayMismatch`. The next :meth:`reset` returns to the seeded stream,
+        which the replayed episode does not touch.
+        """
+        values = np.asarray(state, dtype=np.float64).reshape(-1).tolist()
+        return self._obs(self.core.reset_to_state(values, noise)), {}
+
+    def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict]:
+        """Carries out ``(index, parameters)`` in either action format."""
+        index, params = self._parse_action(action)
+        obs, reward, terminated, truncated, frames, executed = self.core.step(index, params)
+        info: dict[str, Any] = {"frames": frames, "executed_params": np.asarray(executed)}
+        outcome = self.core.outcome()
+        if outcome is not None:
+            info["outcome"] = outcome[0]
+            info["is_success"] = outcome[1]
+        return self._obs(obs), reward, terminated, truncated, info
+
+    def state(self) -> np.ndarray:
+        """The complete raw simulator state (float64)."""
+        return np.asarray(self.core.state())
+
+    def render(self) -> np.ndarray | None:
+        """The current state as an ``(height, width, 3)`` uint8 image in ``rgb_array`` mode."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; create the env with render_mode='rgb_array'")
+            return None
+        width, height = self.core.frame_size
+        return np.frombuffer(self.core.render(), dtype=np.uint8).reshape(height, width, 3)
+
+    def close(self) -> None:
+        """Releases nothing: the simulator holds no outside resources."""
+
+    def _make_action_space(self) -> spaces.Space:
+        if self.action_format == "oneof":
+            return spaces.OneOf(self._boxes)
+        return spaces.Tuple((spaces.Discrete(len(self._boxes)), spaces.Tuple(self._boxes)))
+
+    def _obs(self, values: list[float]) -> np.ndarray:
+        return np.asarray(values, dtype=np.float32)
+
+    def _parse_action(self, action: Any) -> tuple[int, list[float]]:
+        if not isinstance(action, (tuple, list)) or len(action) != 2:
+            raise TypeError(f"an action is a pair (index, parameters), got {_describe(action)}")
+        index = _action_index(action[0], len(self._boxes))
+        params = action[1]
+        if _is_per_action_tuple(params, len(self._boxes)):
+            params = params[index]
+        return index, _parameter_vector(params, index, self._boxes[index].shape[0])
+
+
+def _describe(value: Any) -> str:
+    text = repr(value)
+    return f"{type(value).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
+
+
+def _action_index(value: Any, count: int) -> int:
+    if isinstance(value, np.ndarray) and value.shape == ():
+        value = value.item()
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"the action index must be an integer, got {_describe(value)}")
+    if not 0 <= value < count:
+        raise ValueError(f"action index {value} is out of range: the env has {count} actions (0..{count - 1})")
+    return int(value)
+
+
+def _is_per_action_tuple(params: Any, count: int) -> bool:
+    """Whether ``params`` is the tuple format's one-parameter-array-per-action."""
+    return isinstance(params, (tuple, list)) and len(params) == count and all(np.ndim(p) >= 1 for p in params)
+
+
+def _parameter_vector(params: Any, index: int, dim: int) -> list[float]:
+    try:
+        vector = np.asarray(params, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"the parameters of action {index} must be numbers, got {_describe(params)}") from err
+    if vector.shape != (dim,):
+        raise ValueError(f"action {index} takes a parameter vector of shape ({dim},), got shape {vector.shape}")
+    return vector.tolist()
+
+
+class GoalEnv(PamdpEnv):
+    """Robot Soccer Goal: kick-to ``(x, y)``, shoot-goal-left ``(h)``, shoot-goal-right ``(h)``."""
+
+    def __init__(self, variant: str = "gym-port", action_format: str = "tuple", render_mode: str | None = None):
+        super().__init__("goal", variant, action_format, render_mode)
+
+
+class PlatformEnv(PamdpEnv):
+    """Platform: run ``(power)``, hop ``(dx)``, leap ``(dx)``."""
+
+    def __init__(self, variant: str = "gym-port", action_format: str = "tuple", render_mode: str | None = None):
+        super().__init__("platform", variant, action_format, render_mode)

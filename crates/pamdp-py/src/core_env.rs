@@ -1,0 +1,129 @@
+//! `pamdp._core.CoreEnv`: one simulator as Python sees it. The Gymnasium classes in
+//! `python/pamdp/envs.py` hold one and add the spaces, seeding and action parsing.
+
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+
+use pamdp_core::{BoxSpace, ParamAction};
+use pamdp_domains::{Domain, Variant};
+use pamdp_render::FrameRenderer;
+
+use crate::errors::{env_error, render_error};
+use crate::simulator::{ReplayDraws, Simulator};
+
+/// What `CoreEnv.step` returns: `(obs, reward, terminated, truncated, frames, executed)`.
+type StepTuple = (Vec<f64>, f64, bool, bool, u32, Vec<f64>);
+
+/// One Goal or Platform environment (no Gymnasium API: see `pamdp.envs`).
+#[pyclass(module = "pamdp._core")]
+pub struct CoreEnv {
+    sim: Simulator,
+    renderer: FrameRenderer,
+    action: ParamAction,
+}
+
+#[pymethods]
+impl CoreEnv {
+    /// A `domain` (`"goal"`, `"platform"`) environment in `variant` (`"gym-port"`,
+    /// `"original"`), its noise seeded by `seed`.
+    #[new]
+    #[pyo3(signature = (domain, variant = "gym-port", seed = 0))]
+    fn new(domain: &str, variant: &str, seed: u64) -> PyResult<Self> {
+        let domain: Domain = domain.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
+        let variant: Variant = variant.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
+        Ok(Self {
+            sim: Simulator::new(domain, variant, seed),
+            renderer: FrameRenderer::for_domain(domain),
+            action: ParamAction::default(),
+        })
+    }
+
+    /// The domain's name.
+    #[getter]
+    fn domain(&self) -> &'static str {
+        self.sim.domain().as_str()
+    }
+
+    /// The variant's name.
+    #[getter]
+    fn variant(&self) -> &'static str {
+        self.sim.variant().as_str()
+    }
+
+    /// The discrete actions' names, in index order.
+    #[getter]
+    fn action_names(&self) -> Vec<String> {
+        self.sim.env().action_space().actions().iter().map(|a| a.name.clone()).collect()
+    }
+
+    /// Each discrete action's parameter bounds `(low, high)`, in index order.
+    #[getter]
+    fn param_bounds(&self) -> Vec<(Vec<f64>, Vec<f64>)> {
+        self.sim.env().action_space().actions().iter().map(|a| bounds(&a.params)).collect()
+    }
+
+    /// The observation bounds `(low, high)` (infinite where unbounded).
+    #[getter]
+    fn observation_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        bounds(self.sim.env().observation_space())
+    }
+
+    /// The most steps an episode can last (`None` for no limit).
+    #[getter]
+    fn max_episode_steps(&self) -> Option<u32> {
+        self.sim.env().max_episode_steps()
+    }
+
+    /// The rendered frame size `(width, height)` in pixels.
+    #[getter]
+    fn frame_size(&self) -> (u32, u32) {
+        self.renderer.size()
+    }
+
+    /// Starts an episode and returns its first observation; a seed reseeds the noise first,
+    /// `None` continues the current stream.
+    #[pyo3(signature = (seed = None))]
+    fn reset(&mut self, seed: Option<u64>) -> Vec<f64> {
+        self.sim.reset(seed).to_vec()
+    }
+
+    /// Starts an episode at decision 0 from the raw `state` (the golden files' layout), with
+    /// the recorded unit draws `noise` (one list per step) or, if `None`, noise-free dynamics.
+    /// It runs until the next `reset`, which returns to the live noise stream untouched.
+    #[pyo3(signature = (state, noise = None))]
+    fn reset_to_state(&mut self, state: Vec<f64>, noise: Option<Vec<Vec<f64>>>) -> PyResult<Vec<f64>> {
+        let draws = noise.map_or(ReplayDraws::Zero, ReplayDraws::Recorded);
+        self.sim.reset_to_state(&state, draws).map(<[f64]>::to_vec).map_err(env_error)
+    }
+
+    /// Carries out the discrete action `index` with `params`; returns
+    /// `(obs, reward, terminated, truncated, frames, executed_params)`.
+    fn step(&mut self, index: usize, params: Vec<f64>) -> PyResult<StepTuple> {
+        self.action.set(index, &params);
+        let step = self.sim.step(&self.action).map_err(env_error)?;
+        Ok((step.obs.to_vec(), step.reward, step.terminated, step.truncated, step.frames, step.executed.to_vec()))
+    }
+
+    /// The complete raw simulator state (the golden files' `state` layout).
+    fn state(&self) -> Vec<f64> {
+        self.sim.env().state().to_vec()
+    }
+
+    /// How the episode ended, `(label, success)`, once it has ended.
+    fn outcome(&self) -> Option<(&'static str, bool)> {
+        self.sim.env().outcome().map(|o| (o.label, o.success))
+    }
+
+    /// The current state drawn as packed RGB bytes, `height × width × 3`, rows from the top.
+    fn render<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let domain = self.sim.domain();
+        let pixels = self.renderer.rgb_array(domain, self.sim.env().state()).map_err(render_error)?;
+        Ok(PyBytes::new(py, pixels))
+    }
+}
+
+/// A box's bounds as owned vectors.
+fn bounds(space: &BoxSpace) -> (Vec<f64>, Vec<f64>) {
+    (space.low().to_vec(), space.high().to_vec())
+}

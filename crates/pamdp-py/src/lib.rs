@@ -1,0 +1,23 @@
+//! # pamdp-py — the Rust core of the `pamdp` Python package
+//!
+//! Built by maturin into `pamdp._core`: [`core_env::CoreEnv`], a Goal or Platform environment
+//! with seeded, zero or recorded noise and RGB rendering, and the exceptions of [`errors`].
+//! The Gymnasium environments themselves are pure Python (`python/pamdp/envs.py`), because a
+//! `#[pyclass]` cannot subclass `gymnasium.Env`.
+
+pub mod core_env;
+pub mod errors;
+pub mod simulator;
+
+use pyo3::prelude::*;
+
+/// The `pamdp._core` extension module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<core_env::CoreEnv>()?;
+    m.add("Error", py.get_type::<errors::Error>())?;
+    m.add("ResetNeeded", py.get_type::<errors::ResetNeeded>())?;
+    m.add("ReplayMismatch", py.get_type::<errors::ReplayMismatch>())?;
+    Ok(())
+}

@@ -1,0 +1,70 @@
+"""The Python environments replay the bundled golden episodes (golden-format.md) to 1e-6.
+
+Each episode starts from its recorded ``initial_state`` through ``reset_to_state`` with its
+recorded noise draws (or the noise-free dynamics), and is stepped with ``params_in`` through
+the public ``step``: every recorded state, observation, reward, frame count, executed
+parameter vector and end flag must match.
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+from conftest import make
+
+GOLDEN = Path(__file__).resolve().parents[3] / "data" / "golden"
+TOLERANCE = 1e-6
+ENV_IDS = {
+    ("goal", "gym-port"): "pamdp/Goal-v0",
+    ("goal", "original"): "pamdp/Goal-orig-v0",
+    ("platform", "gym-port"): "pamdp/Platform-v0",
+    ("platform", "original"): "pamdp/Platform-orig-v0",
+}
+
+
+def episodes(domain):
+    with open(GOLDEN / f"{domain}.jsonl", encoding="utf-8") as lines:
+        return [json.loads(line) for line in lines if line.strip()]
+
+
+def assert_close(got, expected, what):
+    got, expected = list(got), list(expected)
+    assert len(got) == len(expected), f"{what}: {len(got)} values, expected {len(expected)}"
+    for i, (g, e) in enumerate(zip(got, expected)):
+        assert abs(g - e) <= TOLERANCE * max(1.0, abs(e)), f"{what}[{i}]: got {g}, expected {e}"
+
+
+def replay(env, episode):
+    noise = [step["noise"] for step in episode["steps"]] if episode["noise_mode"] == "recorded" else None
+    env.reset_to_state(episode["initial_state"]["state"], noise)
+    for n, step in enumerate(episode["steps"]):
+        obs, reward, terminated, truncated, info = env.step((step["action"], step["params_in"]))
+        where = f"seed {episode['seed']} step {n}"
+        assert_close(env.state(), step["state"], f"{where} state")
+        assert_close(obs, step["obs"], f"{where} obs")
+        assert_close([reward], [step["reward"]], f"{where} reward")
+        assert_close(info["executed_params"], step["params"], f"{where} params")
+        assert info["frames"] == step["frames"], where
+        assert (terminated or truncated) == step["terminal"], where
+        assert truncated == step.get("truncated", False), where
+    assert info["outcome"] == episode["outcome"]
+
+
+@pytest.mark.parametrize("domain", ["goal", "platform"])
+def test_every_golden_episode_replays(domain):
+    all_episodes = episodes(domain)
+    assert len(all_episodes) == 120
+    envs = {key: make(env_id).unwrapped for key, env_id in ENV_IDS.items()}
+    for episode in all_episodes:
+        replay(envs[(episode["domain"], episode["variant"])], episode)
+    assert {e["noise_mode"] for e in all_episodes} == {"recorded", "zero"}
+
+
+def test_a_replay_with_missing_noise_raises_replay_mismatch():
+    import pamdp
+
+    episode = next(e for e in episodes("platform") if e["noise_mode"] == "recorded")
+    env = make("pamdp/Platform-v0").unwrapped
+    env.reset_to_state(episode["initial_state"]["state"], [step["noise"][:-1] for step in episode["steps"]])
+    with pytest.raises(pamdp.ReplayMismatch, match="ran dry"):
+        env.step((episode["steps"][0]["action"], episode["steps"][0]["params_in"]))
