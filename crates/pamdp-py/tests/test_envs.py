@@ -148,4 +148,5 @@ def test_rgb_array_frames_are_uint8_images_that_change_with_the_state(env_id, sh
 def test_render_without_a_render_mode_returns_none():
     env = make("pamdp/Goal-v0")
     env.reset(seed=0)
-    assert env.unwrapped.render() is None
+    with pytest.warns(UserWarning, match="render_mode"):
+        assert env.unwrapped.render() is None
