@@ -1,6 +1,10 @@
 //! The eNAC regression and step against the reference batches
 //! (`data/golden/learners/enac_*.json`, learner-goldens.md §3.5, Correction C6).
 
+mod common;
+
+use common::load;
+
 use pamdp_linear::enac::{BaselineFeatures, EnacBatch, EnacParams, NUMPY_RCOND, apply_step};
 use serde::Deserialize;
 
@@ -28,12 +32,6 @@ struct Batch {
 struct File {
     normalise: bool,
     batches: Vec<Batch>,
-}
-
-fn load(name: &str) -> File {
-    let path = format!("{}/../../data/golden/learners/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 /// The largest `|mine − ref| / max(1, |ref|)`.
@@ -70,7 +68,7 @@ fn fill(batch: &mut EnacBatch, recorded: &Batch, baseline: BaselineFeatures, rev
 
 /// Checks every batch of `name`; returns the largest scaled deviations (w, σ, θ_after).
 fn check_file(name: &str, baseline: BaselineFeatures, normalise: bool) -> [f64; 3] {
-    let file = load(name);
+    let file = load::<File>(name);
     assert_eq!(file.normalise, normalise, "{name}");
     let n_theta = file.batches[0].n_theta;
     let mut batch = EnacBatch::new(n_theta, baseline, 50);
@@ -158,7 +156,8 @@ fn mpdqn_platform_batches() {
 
 #[test]
 fn the_recorded_ranks_are_those_of_the_spec() {
-    let ranks = |name: &str| load(name).batches.iter().map(|b| retained(&b.singular_values)).collect::<Vec<_>>();
+    let ranks =
+        |name: &str| load::<File>(name).batches.iter().map(|b| retained(&b.singular_values)).collect::<Vec<_>>();
     assert_eq!(ranks("enac_orig_goal.json"), [15, 15, 15]);
     assert_eq!(ranks("enac_orig_platform.json"), [6, 15, 15]);
     assert_eq!(ranks("enac_mpdqn_goal.json"), [13, 16, 16]);

@@ -4,19 +4,13 @@
 //!
 //! Run with `--nocapture` to see the largest deviations observed.
 
+mod common;
+
+use common::{close, floats, load};
+
 use pamdp_linear::q_features::{goal_mpdqn, goal_orig, platform_mpdqn, platform_orig};
 use pamdp_linear::{FourierBasis, FourierSpec};
 use serde_json::Value;
-
-fn load(name: &str) -> Value {
-    let path = format!("{}/../../data/golden/learners/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
-}
 
 fn integers(v: &Value) -> Vec<u32> {
     v.as_array().expect("array").iter().map(|x| u32::try_from(x.as_u64().expect("integer")).unwrap()).collect()
@@ -25,7 +19,8 @@ fn integers(v: &Value) -> Vec<u32> {
 /// The golden tolerance `|mine − ref| ≤ 1e-9 · max(1, |ref|)`, returning the absolute deviation.
 fn check_close(what: &str, mine: f64, reference: f64) -> f64 {
     let dev = (mine - reference).abs();
-    assert!(dev <= 1e-9 * reference.abs().max(1.0), "{what}: {mine} vs {reference}");
+    assert!(close(mine, reference), "{what}: {mine} vs {reference}");
+
     dev
 }
 
@@ -100,7 +95,7 @@ fn check_states(basis: &mut FourierBasis, file: &Value, index: &[usize]) -> Devi
 }
 
 fn check_file(name: &str, spec: FourierSpec, n_states: usize) {
-    let file = load(name);
+    let file = load::<Value>(name);
     let mut basis = FourierBasis::new(spec.clone()).unwrap();
     assert_eq!(file["n_features"].as_u64().unwrap() as usize, basis.len(), "{name}: n_features");
     assert_eq!(file["states"].as_array().unwrap().len(), n_states, "{name}: states");
@@ -135,7 +130,7 @@ fn mpdqn_platform() {
 /// C1: MPDQN Goal's float32 orientation bounds matter; ORIG's bounds miss its φ by ~1e-7.
 #[test]
 fn mpdqn_goal_needs_float32_bounds() {
-    let file = load("fourier_mpdqn_goal.json");
+    let file = load::<Value>("fourier_mpdqn_goal.json");
     let mut basis = FourierBasis::new(goal_orig()).unwrap();
     let mut phi = vec![0.0; basis.len()];
     let mut worst: f64 = 0.0;

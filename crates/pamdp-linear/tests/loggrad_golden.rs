@@ -2,25 +2,12 @@
 //! with the references' recordings (`data/golden/learners/loggrad_*.json`,
 //! learner-goldens.md §3.4).
 
+mod common;
+
+use common::{TOLERANCE, floats, load};
+
 use pamdp_linear::{GaussianPolicy, GaussianSpec, ParamFeatures, ScoreForm, goal_policy, platform_policy};
 use serde_json::Value;
-
-/// `|mine − ref| ≤ 1e-9 · max(1, |ref|)`.
-const TOLERANCE: f64 = 1e-9;
-
-fn load(file: &str) -> Value {
-    let path = format!("{}/../../data/golden/learners/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    serde_json::from_str(&text).unwrap()
-}
-
-/// An array of numbers, or a single number as a 1-vector.
-fn nums(v: &Value) -> Vec<f64> {
-    match v.as_array() {
-        Some(a) => a.iter().map(|e| e.as_f64().unwrap()).collect(),
-        None => vec![v.as_f64().unwrap()],
-    }
-}
 
 /// The largest deviations seen: absolute and scaled by `max(1, |ref|)`.
 #[derive(Default, Debug)]
@@ -46,10 +33,10 @@ impl Deviation {
 /// means and of the gradients.
 fn check_file(file: &str, spec: GaussianSpec) -> (usize, Deviation, Deviation) {
     assert_eq!(spec.score, ScoreForm::Code);
-    let data = load(file);
+    let data = load::<Value>(file);
     let constants: Vec<f64> = spec.actions.iter().map(|a| a.constant).collect();
     match (data.get("variances"), data.get("variance_constant")) {
-        (Some(v), _) => assert_eq!(constants, nums(v), "{file}: v_a"),
+        (Some(v), _) => assert_eq!(constants, floats(v), "{file}: v_a"),
         (None, Some(v)) => assert!(constants.iter().all(|c| *c == v.as_f64().unwrap()), "{file}: v_a"),
         (None, None) => panic!("{file}: no constants"),
     }
@@ -59,14 +46,14 @@ fn check_file(file: &str, spec: GaussianSpec) -> (usize, Deviation, Deviation) {
     let mut grad = vec![0.0; policy.theta().len()];
     for (i, case) in cases.iter().enumerate() {
         let what = format!("{file} case {i} ({}, a = {})", case["state_name"], case["action"]);
-        policy.set_theta(&nums(&data["theta"][case["theta"].as_str().unwrap()])).unwrap();
-        let obs = nums(case.get("state").or_else(|| case.get("obs")).unwrap());
+        policy.set_theta(&floats(&data["theta"][case["theta"].as_str().unwrap()])).unwrap();
+        let obs = floats(case.get("state").or_else(|| case.get("obs")).unwrap());
         let a = case["action"].as_u64().unwrap() as usize;
         let mut mean = vec![0.0; policy.param_dim(a)];
         policy.mean(a, &obs, &mut mean);
-        mean_dev.check(&format!("{what} mean"), &mean, &nums(&case["mean"]));
-        policy.grad_log(a, &obs, &nums(&case["x"]), &mut grad);
-        grad_dev.check(&format!("{what} grad"), &grad, &nums(&case["grad"]));
+        mean_dev.check(&format!("{what} mean"), &mean, &floats(&case["mean"]));
+        policy.grad_log(a, &obs, &floats(&case["x"]), &mut grad);
+        grad_dev.check(&format!("{what} grad"), &grad, &floats(&case["grad"]));
     }
     (cases.len(), mean_dev, grad_dev)
 }

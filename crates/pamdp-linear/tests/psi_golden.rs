@@ -1,30 +1,12 @@
 //! Conformance of ψ_a(s), θ0 and the policy means with the references' recordings
 //! (`data/golden/learners/psi_*.json`, learner-goldens.md §3.2).
 
+mod common;
+
+use common::{TOLERANCE, float, floats, load};
+
 use pamdp_linear::{GaussianPolicy, GaussianSpec, ParamFeatures, goal_policy, keeper_projection, platform_policy};
 use serde_json::Value;
-
-/// `|mine − ref| ≤ 1e-9 · max(1, |ref|)`.
-const TOLERANCE: f64 = 1e-9;
-
-fn load(file: &str) -> Value {
-    let path = format!("{}/../../data/golden/learners/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    serde_json::from_str(&text).unwrap()
-}
-
-/// A number, `null` read as NaN.
-fn num(v: &Value) -> f64 {
-    if v.is_null() { f64::NAN } else { v.as_f64().unwrap() }
-}
-
-/// An array of numbers (`null` entries as NaN), or a single number as a 1-vector.
-fn nums(v: &Value) -> Vec<f64> {
-    match v.as_array() {
-        Some(a) => a.iter().map(num).collect(),
-        None => vec![num(v)],
-    }
-}
 
 /// Per action: `None` where the reference wrote `null` for the whole vector (or the whole
 /// state). A flat array of numbers that is not one per action (ORIG Platform's single ψ) is
@@ -32,8 +14,8 @@ fn nums(v: &Value) -> Vec<f64> {
 fn per_action(v: &Value, n: usize) -> Vec<Option<Vec<f64>>> {
     match v {
         Value::Null => vec![None; n],
-        Value::Array(a) if a.iter().all(Value::is_number) && a.len() != n => vec![Some(nums(v)); n],
-        Value::Array(a) => a.iter().map(|e| (!e.is_null()).then(|| nums(e))).collect(),
+        Value::Array(a) if a.iter().all(Value::is_number) && a.len() != n => vec![Some(floats(v)); n],
+        Value::Array(a) => a.iter().map(|e| (!e.is_null()).then(|| floats(e))).collect(),
         other => panic!("unexpected {other}"),
     }
 }
@@ -60,7 +42,7 @@ impl Deviation {
 
 /// The observation a state record holds: ORIG's `state` or MPDQN's `obs`.
 fn observation(state: &Value) -> Vec<f64> {
-    nums(state.get("state").or_else(|| state.get("obs")).unwrap())
+    floats(state.get("state").or_else(|| state.get("obs")).unwrap())
 }
 
 fn means(policy: &GaussianPolicy, obs: &[f64]) -> Vec<Vec<f64>> {
@@ -75,15 +57,15 @@ fn means(policy: &GaussianPolicy, obs: &[f64]) -> Vec<Vec<f64>> {
 
 /// Checks the whole file against `spec`; returns the number of states and the max deviation.
 fn check_file(file: &str, spec: GaussianSpec) -> (usize, f64) {
-    let data = load(file);
+    let data = load::<Value>(file);
     let mut dev = Deviation::default();
-    assert_eq!(spec.theta0, nums(&data["theta0_flat"]), "{file}: θ0");
+    assert_eq!(spec.theta0, floats(&data["theta0_flat"]), "{file}: θ0");
     if let Some(variances) = data.get("variances") {
         let constants: Vec<f64> = spec.actions.iter().map(|a| a.constant).collect();
-        assert_eq!(constants, nums(variances), "{file}: the constants v_a");
+        assert_eq!(constants, floats(variances), "{file}: the constants v_a");
     }
     let mut policy = GaussianPolicy::new(spec).unwrap();
-    let perturbed = nums(&data["theta_perturbed_flat"]);
+    let perturbed = floats(&data["theta_perturbed_flat"]);
     let states = data["states"].as_array().unwrap();
     for state in states {
         let name = format!("{file} {}", state["name"].as_str().unwrap());
@@ -94,12 +76,12 @@ fn check_file(file: &str, spec: GaussianSpec) -> (usize, f64) {
         policy.set_theta(&perturbed).unwrap();
         check_means(&format!("{name} perturbed mean"), &means(&policy, &obs), &state["mean_theta_perturbed"], &mut dev);
         if let Some(g) = state.get("g") {
-            dev.check(&format!("{name} g"), &[keeper_projection(&obs)], &[num(g)]);
+            dev.check(&format!("{name} g"), &[keeper_projection(&obs)], &[float(g)]);
         }
         if let Some(platform) = state.get("platform_features") {
             let mut psi = [0.0; 10];
             ParamFeatures::PlatformOrig.eval(&obs, &mut psi);
-            dev.check(&format!("{name} platform features"), &psi[5..], &nums(platform));
+            dev.check(&format!("{name} platform features"), &psi[5..], &floats(platform));
         }
     }
     (states.len(), dev.0)
@@ -166,11 +148,12 @@ fn mpdqn_platform() {
 #[test]
 fn goal_theta0_blocks_match_the_flat_layout() {
     let spec = goal_policy(ParamFeatures::GoalKick5);
-    let orig = load("psi_orig_goal.json");
-    let columns: Vec<f64> =
-        (0..2).flat_map(|c| orig["theta0_blocks"][0].as_array().unwrap().iter().map(move |row| num(&row[c]))).collect();
+    let orig = load::<Value>("psi_orig_goal.json");
+    let columns: Vec<f64> = (0..2)
+        .flat_map(|c| orig["theta0_blocks"][0].as_array().unwrap().iter().map(move |row| float(&row[c])))
+        .collect();
     assert_eq!(columns, spec.theta0[..10]);
-    let mpdqn = load("psi_mpdqn_goal.json");
-    let rows: Vec<f64> = mpdqn["theta0_blocks"][0].as_array().unwrap().iter().flat_map(nums).collect();
+    let mpdqn = load::<Value>("psi_mpdqn_goal.json");
+    let rows: Vec<f64> = mpdqn["theta0_blocks"][0].as_array().unwrap().iter().flat_map(floats).collect();
     assert_eq!(rows, spec.theta0[..10]);
 }

@@ -3,23 +3,12 @@
 //! [`SarsaLambda::update`] from the recorded φ, actions, rewards and frames: every TD error,
 //! every α in force (adaptive bounds included), the weights after the first steps and at the end.
 
+mod common;
+
+use common::{close, floats, load};
+
 use pamdp_linear::{AlphaBound, FourierBasis, LinearQ, SarsaLambda, SarsaParams, StepSize, Transition};
 use serde_json::Value;
-
-const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/golden/learners/");
-
-fn load(name: &str) -> Value {
-    let text = std::fs::read_to_string(format!("{DIR}{name}")).unwrap_or_else(|e| panic!("{name}: {e}"));
-    serde_json::from_str(&text).unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn close(mine: f64, reference: f64) -> bool {
-    (mine - reference).abs() <= 1e-9 * reference.abs().max(1.0)
-}
 
 /// The code base's Sarsa settings (`algorithms.md` §4, §10).
 fn params(codebase: &str, domain: &str) -> SarsaParams {
@@ -67,8 +56,8 @@ fn basis(codebase: &str, domain: &str) -> FourierBasis {
 /// (and is checked against the recorded φ) instead of from the file.
 fn replay(codebase: &str, domain: &str, ep: usize, our_phi: bool) -> f64 {
     let name = format!("sarsa_{codebase}_{domain}_ep{ep}.json");
-    let file = load(&name);
-    let nu = floats(&load(&format!("fourier_{codebase}_{domain}.json"))["nu"]);
+    let file = load::<Value>(&name);
+    let nu = floats(&load::<Value>(&format!("fourier_{codebase}_{domain}.json"))["nu"]);
     let params = params(codebase, domain);
     assert_eq!(file["lmbda"].as_f64().unwrap(), params.lambda, "{name}: λ");
     assert_eq!(file["gamma"].as_f64().unwrap(), params.gamma, "{name}: γ");

@@ -1,6 +1,10 @@
 //! The softmax probabilities and the sampling walks against the reference recordings
 //! (`data/golden/learners/softmax_*.json`, learner-goldens.md §3.3, Corrections C4 and C5).
 
+mod common;
+
+use common::load;
+
 use pamdp_core::seed::{Rng, rng_from_seed};
 use pamdp_linear::softmax::{SoftmaxRule, probabilities, select, walk};
 use rand::{RngExt, SeedableRng};
@@ -25,12 +29,6 @@ struct File {
     cases: Vec<Case>,
 }
 
-fn load(name: &str) -> File {
-    let path = format!("{}/../../data/golden/learners/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
 /// The action `select` takes when the generator's next draw is `u`: the greedy branch for MPDQN
 /// below 10⁻¹⁶, else the walk (a fall-through is reported as None, as the reference does).
 fn selected_for(rule: SoftmaxRule, case: &Case, u: f64) -> Option<usize> {
@@ -44,7 +42,7 @@ fn selected_for(rule: SoftmaxRule, case: &Case, u: f64) -> Option<usize> {
 }
 
 fn check_file(name: &str, rule: SoftmaxRule) -> usize {
-    let file = load(name);
+    let file = load::<File>(name);
     let mut checked = 0;
     for case in &file.cases {
         let label = format!("{name} ({}): q = {:?}, τ = {}", file.codebase, case.q, case.tau);
@@ -80,7 +78,7 @@ fn orig_platform_cases() {
 
 #[test]
 fn mpdqn_cases_including_the_greedy_branch_and_the_fall_through() {
-    let file = load("softmax_mpdqn.json");
+    let file = load::<File>("softmax_mpdqn.json");
     assert_eq!(file.cases.iter().filter(|c| c.greedy_branch).count(), 6);
     assert!(file.cases.iter().any(|c| c.selected.contains(&None)));
     assert_eq!(check_file("softmax_mpdqn.json", SoftmaxRule::Mpdqn), 75);
@@ -90,7 +88,7 @@ fn mpdqn_cases_including_the_greedy_branch_and_the_fall_through() {
 fn select_follows_the_walk_of_its_own_draw() {
     for name in ["softmax_orig_goal.json", "softmax_mpdqn.json"] {
         let rule = if name.contains("mpdqn") { SoftmaxRule::Mpdqn } else { SoftmaxRule::Orig };
-        for (i, case) in load(name).cases.iter().enumerate() {
+        for (i, case) in load::<File>(name).cases.iter().enumerate() {
             let mut rng = rng_from_seed(i as u64);
             let mut twin = rng.clone();
             let mut probs = vec![0.0; case.q.len()];
