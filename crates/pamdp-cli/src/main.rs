@@ -58,22 +58,8 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(err) => {
-            eprintln!("error: {}", describe(&err));
+            eprintln!("error: {err:#}");
             ExitCode::from(2)
         }
     }
-}
-
-/// The error and its causes on one line, `outer: cause: …`, leaving out a cause whose text the
-/// message already ends with (library errors often show their source in their own message).
-fn describe(err: &anyhow::Error) -> String {
-    let mut message = err.to_string();
-    for cause in err.chain().skip(1) {
-        let text = cause.to_string();
-        if !message.ends_with(&text) {
-            message.push_str(": ");
-            message.push_str(&text);
-        }
-    }
-    message
 }

@@ -9,12 +9,12 @@ use pamdp_linear::{LearnError, ParamError};
 #[derive(Debug, thiserror::Error)]
 pub enum ExperimentError {
     /// Reading or writing a file failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The operating system's error.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A CSV file is malformed (a bad field, a missing column, a row cut short).
     #[error("{path}: line {line}: {message}")]
@@ -62,18 +62,18 @@ pub enum ExperimentError {
     #[error(transparent)]
     Param(#[from] ParamError),
     /// A training run failed.
-    #[error("run {run}: {source}")]
+    #[error("run {run}: {cause}")]
     Learn {
         /// The run index.
         run: usize,
         /// The learner's error.
-        source: LearnError,
+        cause: LearnError,
     },
 }
 
 impl ExperimentError {
     /// An I/O error on `path`.
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Self::Io { path: path.into(), source }
+    pub fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
+        Self::Io { path: path.into(), cause }
     }
 }

@@ -27,7 +27,7 @@ pub struct RunOutput {
 /// Runs run `run` of `config`. Its output depends only on the config and `run`.
 pub fn run_one(config: &ResolvedConfig, run: usize) -> Result<RunOutput, ExperimentError> {
     let start = Instant::now();
-    let learn = |source: LearnError| ExperimentError::Learn { run, source };
+    let learn = |cause: LearnError| ExperimentError::Learn { run, cause };
     let seeds = RunSeeds::new(config.seed, run);
     let metric = Metric::for_domain(config.preset.env.domain);
     let mut trainer = Trainer::new(config.preset.clone())?;
@@ -57,8 +57,8 @@ pub fn run_one(config: &ResolvedConfig, run: usize) -> Result<RunOutput, Experim
             }
         })
         .map_err(learn)?;
-    if let Some(source) = eval_error {
-        return Err(learn(source));
+    if let Some(cause) = eval_error {
+        return Err(learn(cause));
     }
     if evals.last().is_none_or(|e| e.at_episode != ran) {
         evaluate(trainer.agent_mut(), ran, &mut evals).map_err(learn)?;

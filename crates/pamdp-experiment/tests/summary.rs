@@ -397,7 +397,7 @@ fn a_failing_writer_leaves_the_old_target_intact() -> TestResult {
         Err(io::Error::other("disk on fire"))
     });
     match result {
-        Err(ExperimentError::Io { source, .. }) => assert_eq!(source.to_string(), "disk on fire"),
+        Err(ExperimentError::Io { cause, .. }) => assert_eq!(cause.to_string(), "disk on fire"),
         other => return Err(format!("expected an I/O error, got {other:?}").into()),
     }
     assert_eq!(fs::read_to_string(&path)?, "old content\n");

@@ -90,7 +90,7 @@ struct StepOut {
 
 fn step(agent: &mut LinearAgent, ctx: &mut Ctx<'_>) -> Result<StepOut, LearnError> {
     let episode = ctx.budget.used();
-    let s = ctx.env.step(&agent.buf.action).map_err(|source| LearnError::Env { episode, source })?;
+    let s = ctx.env.step(&agent.buf.action).map_err(|cause| LearnError::Env { episode, cause })?;
     let n = agent.buf.obs_next.len();
     agent.buf.obs_next.copy_from_slice(&s.obs[..n]);
     Ok(StepOut { reward: s.reward, done: s.done(), frames: s.frames })
@@ -227,7 +227,7 @@ pub fn evaluate_greedy(agent: &mut LinearAgent, env: &mut dyn Env, episodes: u64
         agent.load_obs(obs);
         loop {
             let action = agent.act_greedy_loaded();
-            let s = env.step(action).map_err(|source| LearnError::Env { episode, source })?;
+            let s = env.step(action).map_err(|cause| LearnError::Env { episode, cause })?;
             ret += s.reward;
             decisions += 1;
             if s.done() {

@@ -27,12 +27,12 @@ pub enum LearnError {
     #[error(transparent)]
     Param(#[from] ParamError),
     /// The environment refused a step.
-    #[error("environment error in training episode {episode}: {source}")]
+    #[error("environment error in training episode {episode}: {cause}")]
     Env {
         /// The 0-based index of the training episode.
         episode: u64,
         /// The environment's error.
-        source: EnvError,
+        cause: EnvError,
     },
     /// A quantity became NaN or infinite; the run cannot go on meaningfully.
     #[error("non-finite {what} in training episode {episode}")]

@@ -47,12 +47,12 @@ pub struct SavedAgent {
 #[derive(Debug, thiserror::Error)]
 pub enum AgentFileError {
     /// Reading or writing failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The operating system's error.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The file is not valid JSON of an agent file (corrupted, truncated, another kind of file).
     #[error("{path}: not a valid pamdp agent file: {message}")]
@@ -125,7 +125,7 @@ impl SavedAgent {
 
     /// Writes the file atomically (a temporary file beside it, then a rename), pretty-printed.
     pub fn save(&self, path: &Path) -> Result<(), AgentFileError> {
-        let io = |source| AgentFileError::Io { path: path.to_path_buf(), source };
+        let io = |cause| AgentFileError::Io { path: path.to_path_buf(), cause };
         let text = serde_json::to_string_pretty(self).map_err(|e| io(std::io::Error::other(e)))?;
         let mut tmp = path.as_os_str().to_owned();
         tmp.push(".tmp");
@@ -142,7 +142,7 @@ impl SavedAgent {
     /// contents (the lengths of ω and θ against the preset, finite values).
     pub fn load(path: &Path) -> Result<Self, AgentFileError> {
         let text =
-            std::fs::read_to_string(path).map_err(|source| AgentFileError::Io { path: path.to_path_buf(), source })?;
+            std::fs::read_to_string(path).map_err(|cause| AgentFileError::Io { path: path.to_path_buf(), cause })?;
         let malformed = |message: String| AgentFileError::Malformed { path: path.to_path_buf(), message };
         let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| malformed(e.to_string()))?;
         if value.get("format").and_then(serde_json::Value::as_str) != Some(AGENT_FORMAT) {

@@ -12,12 +12,12 @@ pub enum RenderError {
     #[error("the bundled DejaVu Sans font could not be loaded")]
     Font,
     /// A file or directory could not be written.
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}: {cause}")]
     Io {
         /// The file.
         path: PathBuf,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// Drawing failed (the message is the backend's).
     #[error("cannot draw {target}: {message}")]
@@ -56,12 +56,12 @@ pub enum RenderError {
         reason: &'static str,
     },
     /// The environment refused the initial state or a step.
-    #[error("step {step}: {source}")]
+    #[error("step {step}: {cause}")]
     Env {
         /// The step (0 for the initial state).
         step: usize,
         /// Why.
-        source: EnvError,
+        cause: EnvError,
     },
     /// The trajectory holds no frame.
     #[error("the trajectory is empty")]
@@ -75,7 +75,7 @@ impl RenderError {
     }
 
     /// A [`RenderError::Io`] for `path`.
-    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        RenderError::Io { path: path.into(), source }
+    pub(crate) fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
+        RenderError::Io { path: path.into(), cause }
     }
 }

@@ -94,7 +94,7 @@ impl<N: Noise> RecordingEnv<N> {
 
     /// Starts an episode from the raw state `raw` (Goal: 14 values and `time` 0; Platform: 8).
     pub fn reset_to_raw(&mut self, raw: &[f64], time: u32) -> Result<(), RenderError> {
-        let env_error = |source| RenderError::Env { step: 0, source };
+        let env_error = |cause| RenderError::Env { step: 0, cause };
         match self {
             RecordingEnv::Goal(env) => {
                 env.reset_to(GoalState::from_raw(raw, time).map_err(env_error)?).map_err(env_error)?;
@@ -294,7 +294,7 @@ fn record_from_current<N: Noise>(
     for step in 0..limit {
         let Some(action) = policy(env.env_mut().observation()) else { break };
         let state_before = env.env_mut().state().to_vec();
-        let result = env.env_mut().step(&action).map_err(|source| RenderError::Env { step, source })?;
+        let result = env.env_mut().step(&action).map_err(|cause| RenderError::Env { step, cause })?;
         let (reward, frames, done, params) = (result.reward, result.frames, result.done(), result.executed.to_vec());
         trajectory.decisions.push(Decision { action: action.index, params, reward, frames, state_before });
         trajectory.frames.extend_from_slice(env.recorded_frames());

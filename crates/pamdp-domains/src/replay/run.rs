@@ -61,12 +61,12 @@ pub enum ReplayError {
     #[error("initial_state: {0}")]
     InitialState(EnvError),
     /// The environment refused a step, or the recorded noise did not fit it.
-    #[error("step {step}: {source}")]
+    #[error("step {step}: {cause}")]
     Step {
         /// The step.
         step: usize,
         /// Why.
-        source: EnvError,
+        cause: EnvError,
     },
     /// The episode ended before the recording did.
     #[error("the episode ended after {ended} steps, but {recorded} are recorded")]
@@ -140,7 +140,7 @@ fn run_steps<E: Env>(env: &mut E, steps: &[GoldenStep], out: &mut ReplayedEpisod
             Err(EnvError::NeedsReset) => {
                 return Err(ReplayError::EndedEarly { ended: i, recorded: steps.len() });
             }
-            Err(source) => return Err(ReplayError::Step { step: i, source }),
+            Err(cause) => return Err(ReplayError::Step { step: i, cause }),
         };
         // Copy what the step lent out before reading the state from the environment.
         let (params, obs) = (result.executed.to_vec(), result.obs.to_vec());
