@@ -129,8 +129,9 @@ pub(crate) fn sarsa_episode(
             terminal: out.done,
             frames: out.frames,
         };
+        let q_next = agent.buf.h[a_next];
         sarsa
-            .update(&mut agent.omega, &t)
+            .update_with_next_value(&mut agent.omega, &t, q_next)
             .map_err(|_| LearnError::NonFinite { episode: ctx.budget.used(), what: "TD error" })?;
         if out.done {
             break;

@@ -186,12 +186,24 @@ impl SarsaLambda {
     /// One Sarsa(λ) update of the action values `q`. Fails, leaving the weights as they were, if
     /// δ or the bound is not finite.
     pub fn update(&mut self, q: &mut LinearQ, t: &Transition<'_>) -> Result<UpdateInfo, NonFiniteTd> {
+        let q_next = q.value(t.action_next, t.phi_next);
+        self.update_with_next_value(q, t, q_next)
+    }
+
+    /// [`SarsaLambda::update`] given `q_next = ω_{a'}·φ'` under the current weights, which the
+    /// episode loop already computed to choose a' (so it is not computed twice per step).
+    pub fn update_with_next_value(
+        &mut self,
+        q: &mut LinearQ,
+        t: &Transition<'_>,
+        q_next: f64,
+    ) -> Result<UpdateInfo, NonFiniteTd> {
         let p = self.params;
         let discount = if p.smdp_discount { libm::pow(p.gamma, f64::from(t.frames)) } else { p.gamma };
         let q_sa = q.value(t.action, t.phi);
         let mut delta = t.reward - q_sa;
         if !t.terminal || p.bootstrap_terminal {
-            delta += discount * q.value(t.action_next, t.phi_next);
+            delta += discount * q_next;
         }
         if !delta.is_finite() {
             return Err(NonFiniteTd { delta });
