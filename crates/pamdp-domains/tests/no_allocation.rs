@@ -1,5 +1,9 @@
 //! Stepping allocates nothing: dhat's heap-usage testing watches thousands of decisions of
 //! every domain and variant under a uniform-random policy, resets included.
+//!
+//! dhat counts every thread's allocations, so this test runs without libtest's harness
+//! (`harness = false`): its `main` is the process's only thread, and nothing else can allocate
+//! between the two readings.
 
 use pamdp_core::{ParamAction, UniformPolicy, rollout};
 use pamdp_domains::{Domain, Variant, make_env};
@@ -7,8 +11,7 @@ use pamdp_domains::{Domain, Variant, make_env};
 #[global_allocator]
 static ALLOC: dhat::Alloc = dhat::Alloc;
 
-#[test]
-fn random_episodes_allocate_nothing_after_the_first() {
+fn main() {
     let _profiler = dhat::Profiler::builder().testing().build();
     for domain in Domain::ALL {
         for variant in Variant::ALL {
@@ -26,4 +29,5 @@ fn random_episodes_allocate_nothing_after_the_first() {
             assert_eq!(allocations, 0, "{domain} {variant}: {allocations} allocations in {decisions} decisions");
         }
     }
+    eprintln!("no_allocation: every domain and variant stepped without allocating");
 }

@@ -1,6 +1,10 @@
 //! Training allocates nothing per step: dhat counts heap allocations while Sarsa(λ) episodes
 //! and eNAC rollouts run. The only allocations are each eNAC update's SVD workspace (a handful
 //! per 50 rollouts, never per decision).
+//!
+//! dhat counts every thread's allocations, so this test runs without libtest's harness
+//! (`harness = false`): its `main` is the process's only thread, and nothing else can allocate
+//! between the two readings.
 
 use pamdp_core::seed::rng_from_seed;
 use pamdp_linear::{Algorithm, Trainer, presets};
@@ -29,8 +33,7 @@ fn allocations(name: &str, episodes: u64) -> (u64, u64) {
     (dhat::HeapStats::get().total_blocks - before, enac_episodes / rollouts.max(1))
 }
 
-#[test]
-fn training_allocates_only_per_enac_update() {
+fn main() {
     let _profiler = dhat::Profiler::builder().testing().build();
     for name in ["goal-fixed-sarsa-orig", "platform-fixed-sarsa-orig"] {
         let (blocks, _) = allocations(name, 1000);
