@@ -5,8 +5,8 @@
 use std::path::Path;
 
 use pamdp_domains::{Domain, Variant};
-use pamdp_linear::Preset;
 use pamdp_linear::presets;
+use pamdp_linear::{Preset, apply_overrides};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ExperimentError;
@@ -171,7 +171,7 @@ impl ExperimentConfig {
     pub fn resolve(self, path: &Path, cli: CliOverrides) -> Result<ResolvedConfig, ExperimentError> {
         let err = |message: String| config_error(path, message);
         let base = presets::by_name(&self.preset).map_err(|e| err(format!("key `preset`: {e}")))?;
-        let preset = apply_overrides(base, &self.overrides).map_err(|m| err(format!("key `overrides.{m}")))?;
+        let preset = merge_overrides(&base, &self.overrides).map_err(|m| err(format!("key `overrides.{m}")))?;
         if let Some(domain) = self.domain.filter(|d| *d != preset.env.domain) {
             return Err(err(format!(
                 "key `domain`: {domain} does not match preset `{}` ({})",
@@ -213,46 +213,12 @@ fn config_error(path: &Path, message: String) -> ExperimentError {
 
 /// The preset with `overrides` merged into its fields; on error, the path of the offending key
 /// and the problem (`algorithm.sarsa.lamda`: unknown field …).
-fn apply_overrides(preset: Preset, overrides: &toml::Table) -> Result<Preset, String> {
+fn merge_overrides(preset: &Preset, overrides: &toml::Table) -> Result<Preset, String> {
     if overrides.is_empty() {
-        return Ok(preset);
+        return Ok(preset.clone());
     }
-    let mut value = serde_json::to_value(&preset).map_err(|e| format!("`: {e}"))?;
     let patch = serde_json::to_value(overrides).map_err(|e| format!("`: {e}"))?;
-    if let Some(key) = unknown_key(&value, &patch, "") {
-        return Err(format!("{key}`: the preset has no such field"));
-    }
-    merge(&mut value, patch);
-    serde_path_to_error::deserialize(value).map_err(|e| format!("{}`: {}", e.path(), e.inner()))
-}
-
-/// The first key path of `patch` that `target` does not have, descending through tables.
-fn unknown_key(target: &serde_json::Value, patch: &serde_json::Value, prefix: &str) -> Option<String> {
-    let (serde_json::Value::Object(t), serde_json::Value::Object(p)) = (target, patch) else { return None };
-    p.iter().find_map(|(key, value)| {
-        let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
-        match t.get(key) {
-            None => Some(path),
-            Some(existing) => unknown_key(existing, value, &path),
-        }
-    })
-}
-
-/// Merges `patch` into `target`: tables recursively, every other value replaced.
-fn merge(target: &mut serde_json::Value, patch: serde_json::Value) {
-    match (target, patch) {
-        (serde_json::Value::Object(t), serde_json::Value::Object(p)) => {
-            for (key, value) in p {
-                match t.get_mut(&key) {
-                    Some(existing) => merge(existing, value),
-                    None => {
-                        t.insert(key, value);
-                    }
-                }
-            }
-        }
-        (target, patch) => *target = patch,
-    }
+    apply_overrides(preset, &patch).map_err(|e| format!("{}`: {}", e.key, e.message))
 }
 
 #[cfg(test)]

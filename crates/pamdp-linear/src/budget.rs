@@ -23,12 +23,13 @@ pub struct Budget {
     episodes: u64,
     used: u64,
     rule: BudgetRule,
+    stopped: bool,
 }
 
 impl Budget {
     /// A fresh budget of `episodes` training episodes.
     pub fn new(episodes: u64, rule: BudgetRule) -> Self {
-        Self { episodes, used: 0, rule }
+        Self { episodes, used: 0, rule, stopped: false }
     }
 
     /// The budget.
@@ -50,16 +51,34 @@ impl Budget {
         self.used += 1;
     }
 
-    /// Whether another episode may start (always, under `Overshoot`).
+    /// Ends the budget now, whatever is left: no further episode starts, and a batch cut
+    /// short updates nothing (the caller asked training to stop).
+    pub fn stop(&mut self) {
+        self.stopped = true;
+    }
+
+    /// Whether [`Budget::stop`] ended it.
+    pub fn stopped(&self) -> bool {
+        self.stopped
+    }
+
+    /// Whether another episode may start (always, under `Overshoot`, until stopped).
     pub fn may_start(&self) -> bool {
+        if self.stopped {
+            return false;
+        }
         match self.rule {
             BudgetRule::Exact => self.used < self.episodes,
             BudgetRule::Overshoot => true,
         }
     }
 
-    /// Whether the budget is used up: `used ≥ budget` (`Exact`) or `used > budget` (`Overshoot`).
+    /// Whether the budget is used up: `used ≥ budget` (`Exact`) or `used > budget`
+    /// (`Overshoot`), or stopped.
     pub fn exhausted(&self) -> bool {
+        if self.stopped {
+            return true;
+        }
         match self.rule {
             BudgetRule::Exact => self.used >= self.episodes,
             BudgetRule::Overshoot => self.used > self.episodes,
@@ -84,5 +103,16 @@ mod tests {
         assert!(over.may_start() && !over.exhausted());
         over.count_one();
         assert!(over.exhausted());
+    }
+
+    #[test]
+    fn a_stopped_budget_starts_nothing_under_either_rule() {
+        for rule in [BudgetRule::Exact, BudgetRule::Overshoot] {
+            let mut budget = Budget::new(10, rule);
+            budget.count_one();
+            budget.stop();
+            assert!(budget.stopped() && !budget.may_start() && budget.exhausted(), "{rule:?}");
+            assert_eq!(budget.used(), 1);
+        }
     }
 }

@@ -2,6 +2,7 @@
 //! rollout and a greedy evaluation episode — and the record each training episode leaves.
 
 use std::mem;
+use std::ops::ControlFlow;
 
 use pamdp_core::Env;
 use pamdp_core::seed::Rng;
@@ -68,16 +69,19 @@ pub struct Ctx<'a> {
     /// The episode budget and the count so far.
     pub budget: Budget,
     /// Receives every training episode, with the agent as it is after the episode (e.g. for
-    /// greedy evaluations during training).
-    pub sink: &'a mut dyn FnMut(&EpisodeRecord, &LinearAgent),
+    /// greedy evaluations during training); [`ControlFlow::Break`] stops training there.
+    pub sink: &'a mut dyn FnMut(&EpisodeRecord, &LinearAgent) -> ControlFlow<()>,
 }
 
 impl Ctx<'_> {
     fn finish(&mut self, agent: &LinearAgent, phase: Phase, ret: f64, decisions: u32, frames: u64) {
         let success = self.env.outcome().is_some_and(|o| o.success);
         let record = EpisodeRecord { episode: self.budget.used(), phase, ret, success, decisions, frames };
-        (self.sink)(&record, agent);
+        let flow = (self.sink)(&record, agent);
         self.budget.count_one();
+        if flow.is_break() {
+            self.budget.stop();
+        }
     }
 }
 

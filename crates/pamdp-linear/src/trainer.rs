@@ -1,6 +1,8 @@
 //! A preset turned into a running learner: the one place that matches an [`Algorithm`] to its
 //! implementation.
 
+use std::ops::ControlFlow;
+
 use pamdp_core::Env;
 use pamdp_core::seed::Rng;
 
@@ -12,6 +14,7 @@ use crate::error::{LearnError, ParamError};
 use crate::fixed_sarsa::FixedSarsa;
 use crate::presets::{Algorithm, Preset};
 use crate::qpamdp::QPamdp;
+use crate::saved::SavedAgent;
 
 /// The learner state of one of the paper's algorithms.
 #[derive(Debug, Clone)]
@@ -37,12 +40,23 @@ impl Trainer {
     pub fn new(preset: Preset) -> Result<Self, ParamError> {
         preset.validate()?;
         let agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)?;
+        Ok(Self::with_agent(preset, agent))
+    }
+
+    /// A trainer that goes on from a saved agent: its preset, with the saved ω and θ, and a
+    /// fresh learner (traces, step sizes and schedule start anew).
+    pub fn from_saved(saved: &SavedAgent) -> Result<Self, ParamError> {
+        saved.preset.validate()?;
+        Ok(Self::with_agent(saved.preset.clone(), saved.to_agent()?))
+    }
+
+    fn with_agent(preset: Preset, agent: LinearAgent) -> Self {
         let learner = match preset.algorithm {
             Algorithm::Qpamdp(p) => Learner::Qpamdp(Box::new(QPamdp::new(p, &agent))),
             Algorithm::DirectEnac(p) => Learner::DirectEnac(DirectEnac::new(p, &agent)),
             Algorithm::FixedSarsa(p) => Learner::FixedSarsa(FixedSarsa::new(p, &agent)),
         };
-        Ok(Self { preset, agent, learner })
+        Self { preset, agent, learner }
     }
 
     /// The preset.
@@ -70,12 +84,31 @@ impl Trainer {
     /// from `rng`, and hands every training episode to `sink`, with the agent as it is after
     /// that episode. Returns the number of training
     /// episodes run (more than `episodes` only under [`BudgetRule::Overshoot`]).
+    ///
+    /// A second call goes on from the agent's current ω and θ (and the learner's Sarsa episode
+    /// count, which decaying step sizes read) with the schedule from its start.
     pub fn train(
         &mut self,
         env: &mut dyn Env,
         episodes: u64,
         rng: &mut Rng,
         sink: &mut dyn FnMut(&EpisodeRecord, &LinearAgent),
+    ) -> Result<u64, LearnError> {
+        self.train_until(env, episodes, rng, &mut |record, agent| {
+            sink(record, agent);
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// [`Trainer::train`], stopped early after the first episode for which `sink` returns
+    /// [`ControlFlow::Break`] (an eNAC batch it cuts short updates nothing). Returns the
+    /// number of training episodes run.
+    pub fn train_until(
+        &mut self,
+        env: &mut dyn Env,
+        episodes: u64,
+        rng: &mut Rng,
+        sink: &mut dyn FnMut(&EpisodeRecord, &LinearAgent) -> ControlFlow<()>,
     ) -> Result<u64, LearnError> {
         self.preset.validate_episodes(episodes)?;
         self.agent.check_env(env)?;

@@ -91,3 +91,37 @@ fn fixed_sarsa_runs_exactly_the_budget() {
     assert_eq!(runs, vec![(Sarsa, 321)]);
     assert_eq!(trainer.agent().policy().theta(), presets::by_name("platform-fixed-sarsa-orig").unwrap().policy.theta0);
 }
+
+#[test]
+fn a_sink_that_breaks_stops_training_after_that_episode() {
+    use std::ops::ControlFlow;
+    for rule in [BudgetRule::Exact, BudgetRule::Overshoot] {
+        // Episode 32 is the third rollout of the first eNAC batch: the batch is cut short.
+        for stop_after in [3, 32] {
+            let preset = small_qpamdp(rule);
+            let mut trainer = Trainer::new(preset.clone()).unwrap();
+            let theta0 = trainer.agent().policy().theta().to_vec();
+            let mut env = preset.env.build(7);
+            let mut seen = 0;
+            let ran = trainer
+                .train_until(env.as_mut(), 100, &mut rng_from_seed(8), &mut |r, _| {
+                    seen += 1;
+                    if r.episode == stop_after { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+                })
+                .unwrap();
+            assert_eq!((ran, seen), (stop_after + 1, stop_after + 1), "{rule:?}");
+            assert_eq!(trainer.agent().policy().theta(), theta0.as_slice(), "a cut batch updates nothing");
+        }
+    }
+}
+
+#[test]
+fn a_trainer_from_a_saved_agent_goes_on_from_its_weights() {
+    let preset = small_qpamdp(BudgetRule::Exact);
+    let (_, trained) = phases(preset.clone(), 60);
+    let saved = pamdp_linear::SavedAgent::from_agent(&preset, trained.agent(), 60);
+    let resumed = Trainer::from_saved(&saved).unwrap();
+    assert_eq!(resumed.agent().omega(), trained.agent().omega());
+    assert_eq!(resumed.agent().policy().theta(), trained.agent().policy().theta());
+    assert_eq!(resumed.preset(), &preset);
+}
