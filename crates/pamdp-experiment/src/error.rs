@@ -61,6 +61,10 @@ pub enum ExperimentError {
     /// A run's parameters are invalid.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The caller asked the experiment to stop ([`crate::Progress::cancelled`]); the runs
+    /// completed before are kept, and running the same experiment again resumes.
+    #[error("interrupted: the completed runs are kept; run the same experiment again to resume")]
+    Interrupted,
     /// A training run failed.
     #[error("run {run}: {cause}")]
     Learn {

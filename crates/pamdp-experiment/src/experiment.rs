@@ -22,7 +22,7 @@ use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
 use crate::manifest::{MANIFEST, Manifest};
 use crate::records::{read_episodes, read_evals, run_file_name, write_episodes, write_evals};
-use crate::runner::run_one;
+use crate::runner::run_one_until;
 use crate::shard::Shard;
 use crate::summary::{summarise, summarise_evals, write_eval_summary, write_summary};
 
@@ -78,6 +78,11 @@ pub trait Progress: Sync {
     fn run_finished(&self, run: usize, episodes: u64, seconds: f64);
     /// The experiment's runs are done.
     fn end(&self);
+    /// Whether the caller wants the experiment stopped (asked before each run and after each
+    /// training episode); a stopped experiment returns [`ExperimentError::Interrupted`].
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Reports nothing.
@@ -136,7 +141,10 @@ pub fn run_experiment(
         .map_err(|e| ExperimentError::Mismatch { path: dir.into(), message: format!("thread pool: {e}") })?;
     pool.install(|| {
         pending.par_iter().try_for_each(|&run| {
-            let out = run_one(config, run)?;
+            if progress.cancelled() {
+                return Err(ExperimentError::Interrupted);
+            }
+            let out = run_one_until(config, run, &|| progress.cancelled())?;
             if request.save_agents {
                 let path = agent_path(dir, run);
                 out.agent.save(&path).map_err(|e| ExperimentError::Mismatch { path, message: e.to_string() })?;

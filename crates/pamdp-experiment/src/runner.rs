@@ -1,6 +1,7 @@
 //! One run of an experiment: train the preset from the run's seeds, evaluating the greedy policy
 //! on its own environment at the configured schedule and at the end.
 
+use std::ops::ControlFlow;
 use std::time::Instant;
 
 use pamdp_core::seed::rng_from_seed;
@@ -26,6 +27,16 @@ pub struct RunOutput {
 
 /// Runs run `run` of `config`. Its output depends only on the config and `run`.
 pub fn run_one(config: &ResolvedConfig, run: usize) -> Result<RunOutput, ExperimentError> {
+    run_one_until(config, run, &|| false)
+}
+
+/// [`run_one`], abandoned with [`ExperimentError::Interrupted`] as soon as `cancelled()` is true
+/// (it is asked after every training episode).
+pub fn run_one_until(
+    config: &ResolvedConfig,
+    run: usize,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<RunOutput, ExperimentError> {
     let start = Instant::now();
     let learn = |cause: LearnError| ExperimentError::Learn { run, cause };
     let seeds = RunSeeds::new(config.seed, run);
@@ -46,8 +57,9 @@ pub fn run_one(config: &ResolvedConfig, run: usize) -> Result<RunOutput, Experim
             evals.push(EvalRow { at_episode, episodes: n, mean_return: e.mean_return, success_rate: e.success_rate })
         })
     };
+    let mut interrupted = false;
     let ran = trainer
-        .train(env.as_mut(), config.episodes, &mut rng, &mut |record, agent| {
+        .train_until(env.as_mut(), config.episodes, &mut rng, &mut |record, agent| {
             episodes.push(EpisodeRow::from_record(record, metric));
             let done = record.episode + 1;
             if every > 0 && done % every == 0 && eval_error.is_none() {
@@ -55,8 +67,13 @@ pub fn run_one(config: &ResolvedConfig, run: usize) -> Result<RunOutput, Experim
                 copy.clone_from(agent);
                 eval_error = evaluate(copy, done, &mut evals).err();
             }
+            interrupted = cancelled();
+            if interrupted { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
         })
         .map_err(learn)?;
+    if interrupted {
+        return Err(ExperimentError::Interrupted);
+    }
     if let Some(cause) = eval_error {
         return Err(learn(cause));
     }

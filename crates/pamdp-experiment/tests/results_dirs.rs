@@ -111,6 +111,40 @@ fn an_interrupted_experiment_resumes_to_the_same_results() {
     assert_eq!(results(&resumed), results(&whole));
 }
 
+/// Asks for a stop once `after` runs have finished.
+struct StopAfter {
+    after: usize,
+    finished: std::sync::atomic::AtomicUsize,
+}
+
+impl pamdp_experiment::Progress for StopAfter {
+    fn begin(&self, _: &str, _: usize, _: usize, _: u64) {}
+    fn run_finished(&self, _: usize, _: u64, _: f64) {
+        self.finished.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    }
+    fn end(&self) {}
+    fn cancelled(&self) -> bool {
+        self.finished.load(std::sync::atomic::Ordering::SeqCst) >= self.after
+    }
+}
+
+#[test]
+fn a_cancelled_experiment_stops_keeps_its_finished_runs_and_resumes_to_the_same_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = config();
+    let whole = tmp.path().join("whole");
+    run_experiment(&config, &whole, &request(1, Shard::ALL), &NoProgress).unwrap();
+    let stopped = tmp.path().join("stopped");
+    let stop = StopAfter { after: 1, finished: 0.into() };
+    let err = run_experiment(&config, &stopped, &request(1, Shard::ALL), &stop).unwrap_err();
+    assert!(matches!(err, ExperimentError::Interrupted), "{err}");
+    assert!(stopped.join("runs/run-000.csv").is_file());
+    assert!(!stopped.join("runs/run-001.csv").exists(), "the run in progress is abandoned, not written");
+    let report = run_experiment(&config, &stopped, &request(2, Shard::ALL), &NoProgress).unwrap();
+    assert_eq!((report.skipped, report.computed), (vec![0], vec![1, 2, 3]));
+    assert_eq!(results(&stopped), results(&whole));
+}
+
 #[test]
 fn results_of_another_config_are_refused_unless_forced() {
     let tmp = tempfile::tempdir().unwrap();
@@ -162,4 +196,16 @@ fn a_damaged_run_file_is_reported_with_its_path_and_line() {
     let err = run_experiment(&config, &dir, &request(2, Shard::ALL), &NoProgress).unwrap_err();
     let message = err.to_string();
     assert!(message.contains("run-002.csv") && message.contains("line"), "{message}");
+}
+
+#[test]
+fn a_run_is_abandoned_mid_training_when_cancelled() {
+    let asked = std::cell::Cell::new(0);
+    let cancel_at_100 = || {
+        asked.set(asked.get() + 1);
+        asked.get() > 100
+    };
+    let err = pamdp_experiment::runner::run_one_until(&config(), 0, &cancel_at_100).unwrap_err();
+    assert!(matches!(err, ExperimentError::Interrupted), "{err}");
+    assert_eq!(asked.get(), 101, "asked after every episode, and training stopped at once");
 }

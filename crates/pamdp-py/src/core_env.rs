@@ -1,6 +1,7 @@
 //! `pamdp._core.CoreEnv`: one simulator as Python sees it. The Gymnasium classes in
 //! `python/pamdp/envs.py` hold one and add the spaces, seeding and action parsing.
 
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
@@ -13,7 +14,7 @@ use crate::errors::{env_error, render_error};
 use crate::simulator::{ReplayDraws, Simulator};
 
 /// What `CoreEnv.step` returns: `(obs, reward, terminated, truncated, frames, executed)`.
-type StepTuple = (Vec<f64>, f64, bool, bool, u32, Vec<f64>);
+type StepTuple<'py> = (Bound<'py, PyArray1<f32>>, f64, bool, bool, u32, Bound<'py, PyArray1<f64>>);
 
 /// One Goal or Platform environment (no Gymnasium API: see `pamdp.envs`).
 #[pyclass(module = "pamdp._core")]
@@ -81,28 +82,47 @@ impl CoreEnv {
         self.renderer.size()
     }
 
-    /// Starts an episode and returns its first observation; a seed reseeds the noise first,
-    /// `None` continues the current stream.
+    /// Starts an episode and returns its first observation (float32); a seed reseeds the noise
+    /// first, `None` continues the current stream.
     #[pyo3(signature = (seed = None))]
-    fn reset(&mut self, seed: Option<u64>) -> Vec<f64> {
-        self.sim.reset(seed).to_vec()
+    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> Bound<'py, PyArray1<f32>> {
+        float32(py, self.sim.reset(seed))
     }
 
     /// Starts an episode at decision 0 from the raw `state` (the golden files' layout), with
     /// the recorded unit draws `noise` (one list per step) or, if `None`, noise-free dynamics.
     /// It runs until the next `reset`, which returns to the live noise stream untouched.
     #[pyo3(signature = (state, noise = None))]
-    fn reset_to_state(&mut self, state: Vec<f64>, noise: Option<Vec<Vec<f64>>>) -> PyResult<Vec<f64>> {
+    fn reset_to_state<'py>(
+        &mut self,
+        py: Python<'py>,
+        state: Vec<f64>,
+        noise: Option<Vec<Vec<f64>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let draws = noise.map_or(ReplayDraws::Zero, ReplayDraws::Recorded);
-        self.sim.reset_to_state(&state, draws).map(<[f64]>::to_vec).map_err(env_error)
+        self.sim.reset_to_state(&state, draws).map(|obs| float32(py, obs)).map_err(env_error)
     }
 
-    /// Carries out the discrete action `index` with `params`; returns
-    /// `(obs, reward, terminated, truncated, frames, executed_params)`.
-    fn step(&mut self, index: usize, params: Vec<f64>) -> PyResult<StepTuple> {
-        self.action.set(index, &params);
+    /// Carries out the discrete action `index` with `params`; returns `(obs, reward,
+    /// terminated, truncated, frames, executed_params)`, the executed parameters padded with
+    /// zeros to the longest action's dimension (so that vector environments can stack them).
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        index: usize,
+        params: PyArrayLike1<'py, f64, AllowTypeChange>,
+    ) -> PyResult<StepTuple<'py>> {
+        let params = params.as_array();
+        match params.as_slice() {
+            Some(values) => self.action.set(index, values),
+            None => self.action.set(index, &params.to_vec()),
+        }
+        let width = self.sim.env().action_space().max_param_dim();
         let step = self.sim.step(&self.action).map_err(env_error)?;
-        Ok((step.obs.to_vec(), step.reward, step.terminated, step.truncated, step.frames, step.executed.to_vec()))
+        let mut executed = vec![0.0; width.max(step.executed.len())];
+        executed[..step.executed.len()].copy_from_slice(step.executed);
+        let obs = float32(py, step.obs);
+        Ok((obs, step.reward, step.terminated, step.truncated, step.frames, executed.into_pyarray(py)))
     }
 
     /// The complete raw simulator state (the golden files' `state` layout).
@@ -121,6 +141,11 @@ impl CoreEnv {
         let pixels = self.renderer.rgb_array(domain, self.sim.env().state()).map_err(render_error)?;
         Ok(PyBytes::new(py, pixels))
     }
+}
+
+/// `values` as a new float32 array.
+fn float32<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyArray1<f32>> {
+    values.iter().map(|&v| v as f32).collect::<Vec<f32>>().into_pyarray(py)
 }
 
 /// A box's bounds as owned vectors.

@@ -1,13 +1,18 @@
 //! # pamdp-py — the Rust core of the `pamdp` Python package
 //!
 //! Built by maturin into `pamdp._core`: [`core_env::CoreEnv`], a Goal or Platform environment
-//! with seeded, zero or recorded noise and RGB rendering, and the exceptions of [`errors`].
+//! with seeded, zero or recorded noise and RGB rendering; [`vector::CoreVecEnv`], N copies
+//! stepped in one call ([`batch`] holds its logic); [`experiment::run_experiment`], `pamdp
+//! run` from Python; and the exceptions of [`errors`].
 //! The Gymnasium environments themselves are pure Python (`python/pamdp/envs.py`), because a
 //! `#[pyclass]` cannot subclass `gymnasium.Env`.
 
+pub mod batch;
 pub mod core_env;
 pub mod errors;
+pub mod experiment;
 pub mod simulator;
+pub mod vector;
 
 use pyo3::prelude::*;
 
@@ -16,6 +21,8 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<core_env::CoreEnv>()?;
+    m.add_class::<vector::CoreVecEnv>()?;
+    m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add("Error", py.get_type::<errors::Error>())?;
     m.add("ResetNeeded", py.get_type::<errors::ResetNeeded>())?;
     m.add("ReplayMismatch", py.get_type::<errors::ReplayMismatch>())?;

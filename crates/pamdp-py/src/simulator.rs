@@ -7,7 +7,7 @@ use pamdp_domains::platform::{PlatformEnv, PlatformParams, PlatformState};
 use pamdp_domains::{Domain, Variant};
 
 /// An environment that may be shared with Python threads.
-type BoxedEnv = Box<dyn Env + Send + Sync>;
+pub type BoxedEnv = Box<dyn Env + Send + Sync>;
 
 /// The noise a replayed episode runs with (`golden-format.md`'s two noise modes).
 #[derive(Debug, Clone, PartialEq)]
@@ -33,7 +33,7 @@ impl Simulator {
     /// A simulator of `domain` in `variant` whose live noise starts from `seed`. No episode
     /// runs until a reset.
     pub fn new(domain: Domain, variant: Variant, seed: u64) -> Self {
-        Self { domain, live: build_env(domain, variant, LiveNoise::new(seed)), replayed: None, variant }
+        Self { domain, live: build_live_env(domain, variant, seed), replayed: None, variant }
     }
 
     /// The domain.
@@ -77,6 +77,11 @@ impl Simulator {
             None => self.live.step(action),
         }
     }
+}
+
+/// A fresh environment of `domain` and `variant` with live noise seeded by `seed`.
+pub fn build_live_env(domain: Domain, variant: Variant, seed: u64) -> BoxedEnv {
+    build_env(domain, variant, LiveNoise::new(seed))
 }
 
 /// A fresh environment of `domain` and `variant` drawing from `noise`.

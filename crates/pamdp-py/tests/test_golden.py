@@ -9,6 +9,7 @@ parameter vector and end flag must match.
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import make
 
@@ -43,7 +44,9 @@ def replay(env, episode):
         assert_close(env.state(), step["state"], f"{where} state")
         assert_close(obs, step["obs"], f"{where} obs")
         assert_close([reward], [step["reward"]], f"{where} reward")
-        assert_close(info["executed_params"], step["params"], f"{where} params")
+        executed = info["executed_params"]
+        assert_close(executed[: len(step["params"])], step["params"], f"{where} params")
+        assert not executed[len(step["params"]) :].any(), f"{where} padding"
         assert info["frames"] == step["frames"], where
         assert (terminated or truncated) == step["terminal"], where
         assert truncated == step.get("truncated", False), where

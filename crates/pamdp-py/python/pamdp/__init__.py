@@ -16,8 +16,22 @@ from gymnasium.envs.registration import register, registry
 
 from pamdp._core import CoreEnv, Error, ReplayMismatch, ResetNeeded
 from pamdp.envs import GoalEnv, PamdpEnv, PlatformEnv
+from pamdp.experiments import run_experiment
+from pamdp.vector import GoalVectorEnv, PamdpVectorEnv, PlatformVectorEnv
 
-__all__ = ["ENV_IDS", "Error", "GoalEnv", "PamdpEnv", "PlatformEnv", "ReplayMismatch", "ResetNeeded"]
+__all__ = [
+    "ENV_IDS",
+    "Error",
+    "GoalEnv",
+    "GoalVectorEnv",
+    "PamdpEnv",
+    "PamdpVectorEnv",
+    "PlatformEnv",
+    "PlatformVectorEnv",
+    "ReplayMismatch",
+    "ResetNeeded",
+    "run_experiment",
+]
 
 ENV_IDS = (
     "pamdp/Goal-v0",
@@ -37,6 +51,7 @@ def _register_all() -> None:
         register(
             id=env_id,
             entry_point=f"pamdp.envs:{name}Env",
+            vector_entry_point=f"pamdp.vector:{name}VectorEnv",
             kwargs={"variant": variant},
             # The core's limit: Goal's 100th decision (also its own terminal), Platform's 200.
             max_episode_steps=CoreEnv(name.lower(), variant).max_episode_steps,

@@ -17,7 +17,9 @@ with ``"oneof"`` it is ``OneOf((Box_0, …, Box_{k-1}))`` and actions are ``(ind
 variant does (clipped by the gym port); non-finite ones raise ``ValueError``.
 
 ``step``'s ``info`` holds ``frames`` (simulator frames the decision ran), ``executed_params``
-(the parameters as executed) and, once the episode ends, ``outcome``.
+(the parameters as executed, padded with zeros to the longest action's dimension so that
+Gymnasium's vector environments can stack them) and, once the episode ends, ``outcome`` and
+``is_success``.
 """
 
 from __future__ import annotations
@@ -81,7 +83,7 @@ class PamdpEnv(gym.Env):
         if seed is None and not self._seeded:
             seed = int(self.np_random.integers(_SEED_LIMIT))
         self._seeded = self._seeded or seed is not None
-        return self._obs(self.core.reset(seed)), {}
+        return self.core.reset(seed), {}
 
     def reset_to_state(self, state: Any, noise: list[list[float]] | None = None) -> tuple[np.ndarray, dict]:
         """Starts an episode from the raw simulator ``state`` (the golden files' layout).
@@ -92,18 +94,18 @@ class PamdpEnv(gym.Env):
         which the replayed episode does not touch.
         """
         values = np.asarray(state, dtype=np.float64).reshape(-1).tolist()
-        return self._obs(self.core.reset_to_state(values, noise)), {}
+        return self.core.reset_to_state(values, noise), {}
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict]:
         """Carries out ``(index, parameters)`` in either action format."""
         index, params = self._parse_action(action)
         obs, reward, terminated, truncated, frames, executed = self.core.step(index, params)
-        info: dict[str, Any] = {"frames": frames, "executed_params": np.asarray(executed)}
+        info: dict[str, Any] = {"frames": frames, "executed_params": executed}
         outcome = self.core.outcome()
         if outcome is not None:
             info["outcome"] = outcome[0]
             info["is_success"] = outcome[1]
-        return self._obs(obs), reward, terminated, truncated, info
+        return obs, reward, terminated, truncated, info
 
     def state(self) -> np.ndarray:
         """The complete raw simulator state (float64)."""
@@ -125,10 +127,7 @@ class PamdpEnv(gym.Env):
             return spaces.OneOf(self._boxes)
         return spaces.Tuple((spaces.Discrete(len(self._boxes)), spaces.Tuple(self._boxes)))
 
-    def _obs(self, values: list[float]) -> np.ndarray:
-        return np.asarray(values, dtype=np.float32)
-
-    def _parse_action(self, action: Any) -> tuple[int, list[float]]:
+    def _parse_action(self, action: Any) -> tuple[int, np.ndarray]:
         if not isinstance(action, (tuple, list)) or len(action) != 2:
             raise TypeError(f"an action is a pair (index, parameters), got {_describe(action)}")
         index = _action_index(action[0], len(self._boxes))
@@ -158,14 +157,14 @@ def _is_per_action_tuple(params: Any, count: int) -> bool:
     return isinstance(params, (tuple, list)) and len(params) == count and all(np.ndim(p) >= 1 for p in params)
 
 
-def _parameter_vector(params: Any, index: int, dim: int) -> list[float]:
+def _parameter_vector(params: Any, index: int, dim: int) -> np.ndarray:
     try:
         vector = np.asarray(params, dtype=np.float64)
     except (TypeError, ValueError) as err:
         raise TypeError(f"the parameters of action {index} must be numbers, got {_describe(params)}") from err
     if vector.shape != (dim,):
         raise ValueError(f"action {index} takes a parameter vector of shape ({dim},), got shape {vector.shape}")
-    return vector.tolist()
+    return vector
 
 
 class GoalEnv(PamdpEnv):

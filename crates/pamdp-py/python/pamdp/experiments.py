@@ -1,0 +1,65 @@
+"""Experiments from Python: the same configs, seeds and results directories as ``pamdp run``."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any
+
+from pamdp import _core
+
+
+def run_experiment(
+    config: str | os.PathLike | dict[str, Any],
+    out: str | os.PathLike | None = None,
+    *,
+    runs: int | None = None,
+    episodes: int | None = None,
+    seed: int | None = None,
+    jobs: int | None = None,
+    force: bool = False,
+    save_agents: bool = False,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """Runs an experiment exactly as ``pamdp run`` does and returns its summary.
+
+    ``config`` is the path of a TOML config (``configs/paper/*.toml`` are the paper's) or a
+    dict of the same fields, e.g. ``{"name": "mine", "preset": "goal-qpamdp1-orig", "runs": 4,
+    "episodes": 5000, "overrides": {"algorithm": {"sarsa": {"lambda": 0.5}}}}``. Results go to
+    ``out`` (default ``results/NAME``); runs already complete there are kept (an interrupted
+    experiment resumes), and a directory holding another config's results is refused unless
+    ``force``. ``runs``, ``episodes`` and ``seed`` override the config's; ``jobs`` is the number
+    of worker threads (default: every core); ``progress`` prints a line per finished run to
+    standard error. Training runs in Rust with the GIL released; Ctrl-C stops it (the finished
+    runs are kept).
+
+    Returns a dict: ``name``, ``label``, ``dir``, ``runs`` (complete runs), ``episodes``, ``seed``,
+    ``computed`` and ``skipped`` (run indices), ``seconds``; ``curve`` (numpy arrays per episode
+    index: ``episode``, ``n``, ``cumulative_mean`` and ``cumulative_se`` — the paper's metric —
+    and ``window_mean``, ``window_se``); ``evaluations`` (the greedy evaluations: ``at_episode``,
+    ``n``, ``mean_return``, ``mean_return_se``, ``success_rate``, ``success_rate_se``); and
+    ``final`` (the last point of both). Standard errors are NaN where fewer than two runs
+    contribute.
+
+    Raises ``FileNotFoundError`` for a missing config file, ``ValueError`` for a malformed config
+    or a bad value (naming the key), ``TypeError`` for a config of another type, and
+    :class:`pamdp.Error` for results that do not fit (another config's) or a failed run.
+    """
+    if isinstance(config, dict):
+        text, from_file = json.dumps(config), False
+    elif isinstance(config, (str, os.PathLike)):
+        text, from_file = os.fspath(config), True
+    else:
+        raise TypeError(f"config must be a path or a dict, got {type(config).__name__}")
+    return _core.run_experiment(
+        text,
+        from_file=from_file,
+        out=None if out is None else os.fspath(out),
+        runs=runs,
+        episodes=episodes,
+        seed=seed,
+        jobs=jobs,
+        force=force,
+        save_agents=save_agents,
+        progress=progress,
+    )

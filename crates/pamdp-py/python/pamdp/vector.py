@@ -1,0 +1,182 @@
+"""Gymnasium vector environments: N copies of a domain stepped by the Rust core in one call.
+
+``gymnasium.make_vec("pamdp/Platform-v0", num_envs=64)`` builds one (the registered
+``vector_entry_point``); the copies' results equal those of N single environments made by
+``gymnasium.make`` and reset with seeds ``seed, seed + 1, …`` (``SyncVectorEnv``'s rule), with
+next-step autoreset: a copy whose episode ended is reset by the following ``step``, which
+ignores its action and reports reward 0, ``terminated = truncated = False``.
+
+Actions, in either action format:
+
+* ``(indices, params)``: ``indices`` of shape ``(n,)``; ``params`` either the batched ``Tuple``
+  layout — one ``(n, d_a)`` array per discrete action, of which each copy's chosen action's row
+  is read — or one ``(n, max_d)`` array holding each copy's parameters (padded at the end);
+* the batched ``OneOf`` layout: a sequence of ``n`` pairs ``(index, params)``.
+
+``infos`` holds ``frames`` (simulator frames per copy) and ``executed_params`` (``(n, max_d)``,
+padded with zeros), both masked out for copies that were reset, and, for copies whose episode
+ended in the step, ``is_success`` and ``outcome``; each key has its Gymnasium ``_key`` mask, as
+``SyncVectorEnv`` would build them from the single environments' infos.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from pamdp import _core
+from pamdp.envs import PamdpEnv
+
+_SEED_LIMIT = 2**63
+"""Seeds drawn for an unseeded first reset lie below this."""
+
+
+class PamdpVectorEnv(VectorEnv):
+    """``num_envs`` copies of a parameterized-action environment, backed by ``CoreVecEnv``."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20, "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(
+        self,
+        domain: str,
+        num_envs: int = 1,
+        variant: str = "gym-port",
+        action_format: str = "tuple",
+        render_mode: str | None = None,
+        max_episode_steps: int | None = None,
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
+        single = PamdpEnv(domain, variant, action_format, render_mode)
+        self.core = _core.CoreVecEnv(domain, variant, int(num_envs), max_episode_steps)
+        self.num_envs = int(num_envs)
+        self.action_format = action_format
+        self.render_mode = render_mode
+        self.single_observation_space = single.observation_space
+        self.single_action_space = single.action_space
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._dims = tuple(box.shape[0] for box in single._boxes)
+        self._seeded = False
+
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict]:
+        """Starts an episode in every copy.
+
+        ``seed`` is an integer (copy ``i`` is seeded with ``seed + i``), a list of one seed or
+        ``None`` per copy, or ``None`` (continue every copy's stream; the first reset then draws
+        random seeds). ``options`` must be ``None`` or empty.
+        """
+        if options:
+            raise ValueError(f"reset takes no options, got {sorted(options)}")
+        seeds = self._seeds(seed)
+        super().reset(seed=seed if isinstance(seed, (int, np.integer)) else None)
+        return self.core.reset(seeds), {}
+
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """One decision in every copy; see the module docs for the accepted action layouts."""
+        indices, params = self._parse(actions)
+        obs, rewards, terminated, truncated, frames, executed, was_reset, success, labels = self.core.step(
+            indices, params
+        )
+        stepped = ~was_reset
+        infos: dict[str, Any] = {
+            "frames": frames,
+            "_frames": stepped,
+            "executed_params": executed,
+            "_executed_params": stepped,
+        }
+        if labels:
+            ended = terminated | truncated
+            outcome = np.full(self.num_envs, None, dtype=object)
+            outcome[ended] = labels
+            infos.update(is_success=success, _is_success=ended, outcome=outcome, _outcome=ended)
+        return obs, rewards, terminated, truncated, infos
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """Every copy's current state as ``(height, width, 3)`` uint8 images, in ``rgb_array`` mode."""
+        if self.render_mode is None:
+            return None
+        width, height = self.core.frame_size
+        return tuple(
+            np.frombuffer(self.core.render(i), dtype=np.uint8).reshape(height, width, 3) for i in range(self.num_envs)
+        )
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Releases nothing: the simulators hold no outside resources."""
+
+    def _seeds(self, seed: int | list[int | None] | None) -> list[int | None]:
+        if seed is None:
+            if self._seeded:
+                return [None] * self.num_envs
+            self._seeded = True
+            drawn = np.random.default_rng().integers(_SEED_LIMIT, size=self.num_envs)
+            return [int(s) for s in drawn]
+        self._seeded = True
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            return [int(seed) + i for i in range(self.num_envs)]
+        if isinstance(seed, (list, tuple)) and len(seed) == self.num_envs:
+            return [None if s is None else int(s) for s in seed]
+        raise ValueError(f"seed must be an integer, None or a list of {self.num_envs} seeds, got {seed!r}")
+
+    def _parse(self, actions: Any) -> tuple[Any, list[Any]]:
+        """``(indices, [params])`` for the core: a list of one array per action or one array."""
+        if _is_pair_sequence(actions, self.num_envs):
+            return self._from_pairs(actions)
+        if not isinstance(actions, (tuple, list)) or len(actions) != 2:
+            raise TypeError(
+                f"actions must be (indices, params) or {self.num_envs} (index, params) pairs, "
+                f"got {type(actions).__name__}"
+            )
+        indices, params = actions
+        indices = np.asarray(indices)
+        if indices.dtype.kind not in "iu":
+            raise TypeError(f"the action indices must be integers, got dtype {indices.dtype}")
+        if isinstance(params, (tuple, list)) and len(params) == len(self._dims):
+            return indices, [np.asarray(p, dtype=np.float64) for p in params]
+        return indices, [np.asarray(params, dtype=np.float64)]
+
+    def _from_pairs(self, pairs: Any) -> tuple[np.ndarray, list[np.ndarray]]:
+        indices = np.zeros(self.num_envs, dtype=np.int64)
+        params = np.zeros((self.num_envs, max(self._dims)), dtype=np.float64)
+        for i, (index, x) in enumerate(pairs):
+            if isinstance(index, (bool, np.bool_)) or not isinstance(index, (int, np.integer)):
+                raise TypeError(f"environment {i}: the action index must be an integer, got {index!r}")
+            indices[i] = index
+            vector = np.asarray(x, dtype=np.float64).reshape(-1)
+            if 0 <= index < len(self._dims) and vector.shape != (self._dims[index],):
+                raise ValueError(
+                    f"environment {i}: action {index} takes a parameter vector of shape "
+                    f"({self._dims[index]},), got shape {vector.shape}"
+                )
+            params[i, : vector.shape[0]] = vector
+        return indices, [params]
+
+
+def _is_pair_sequence(actions: Any, n: int) -> bool:
+    """Whether ``actions`` is the batched ``OneOf`` layout: ``n`` pairs ``(index, params)``."""
+    if not isinstance(actions, (tuple, list)) or len(actions) != n:
+        return False
+    first = actions[0]
+    return isinstance(first, (tuple, list)) and len(first) == 2 and np.ndim(first[0]) == 0 and np.ndim(first[1]) == 1
+
+
+class GoalVectorEnv(PamdpVectorEnv):
+    """``num_envs`` copies of Robot Soccer Goal."""
+
+    def __init__(self, num_envs: int = 1, variant: str = "gym-port", action_format: str = "tuple", **kwargs: Any):
+        super().__init__("goal", num_envs, variant, action_format, **kwargs)
+
+
+class PlatformVectorEnv(PamdpVectorEnv):
+    """``num_envs`` copies of Platform."""
+
+    def __init__(self, num_envs: int = 1, variant: str = "gym-port", action_format: str = "tuple", **kwargs: Any):
+        super().__init__("platform", num_envs, variant, action_format, **kwargs)
+
+
+__all__ = ["GoalVectorEnv", "PamdpVectorEnv", "PlatformVectorEnv"]

@@ -1,0 +1,387 @@
+//! N live simulators stepped together, with Gymnasium's vector-environment semantics: a time
+//! limit counted per copy (as `TimeLimit` counts it) and next-step autoreset (a copy whose
+//! episode ended in the previous call is reset instead of stepped, and reports reward 0).
+//!
+//! Pure Rust, so it is tested without an interpreter; `vector.rs` exposes it to Python.
+
+use std::fmt;
+
+use numpy::ndarray::ArrayView2;
+use pamdp_core::{ActionError, EnvError, ParamAction, ParamActionSpace};
+use pamdp_domains::{Domain, Variant};
+
+use crate::simulator::{BoxedEnv, build_live_env};
+
+/// The parameters of a batch of actions, as Gymnasium lays them out.
+#[derive(Debug, Clone)]
+pub enum BatchParams<'a> {
+    /// The batched `Tuple` action space's layout: one `(n, d_a)` array per discrete action `a`,
+    /// of which row `i` of the chosen action's array is read.
+    PerAction(Vec<ArrayView2<'a, f64>>),
+    /// One `(n, max_d)` array: row `i` holds copy `i`'s parameters, padded at the end.
+    Compact(ArrayView2<'a, f64>),
+}
+
+impl BatchParams<'_> {
+    /// Checks the arrays' shapes against `n` copies of `space`.
+    fn check_shapes(&self, n: usize, space: &ParamActionSpace) -> Result<(), BatchError> {
+        let shape_error = |what: String, expected: (usize, usize), got: &[usize]| {
+            Err(BatchError::Shape(format!("{what} must have shape {expected:?}, got {got:?}")))
+        };
+        match self {
+            BatchParams::PerAction(arrays) => {
+                if arrays.len() != space.num_actions() {
+                    return Err(BatchError::Shape(format!(
+                        "the parameters must be one array per action ({}), got {}",
+                        space.num_actions(),
+                        arrays.len()
+                    )));
+                }
+                for (a, array) in arrays.iter().enumerate() {
+                    let expected = (n, space.actions()[a].params.dim());
+                    if array.dim() != expected {
+                        return shape_error(format!("the parameters of action {a}"), expected, array.shape());
+                    }
+                }
+            }
+            BatchParams::Compact(array) => {
+                let expected = (n, space.max_param_dim());
+                if array.dim() != expected {
+                    return shape_error("the parameter array".into(), expected, array.shape());
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Copies copy `i`'s parameters for action `a` (of dimension `dim`) into `out`.
+    fn row_into(&self, i: usize, a: usize, dim: usize, out: &mut Vec<f64>) {
+        out.clear();
+        let row = match self {
+            BatchParams::PerAction(arrays) => arrays[a].row(i),
+            BatchParams::Compact(array) => array.row(i),
+        };
+        out.extend(row.iter().take(dim));
+    }
+}
+
+/// Why a batch could not be stepped. Nothing was stepped when one is returned.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BatchError {
+    /// An array's length or shape does not fit the batch.
+    Shape(String),
+    /// Copy `copy`'s action index is not one of the actions.
+    Index {
+        /// The copy's index.
+        copy: usize,
+        /// The index given.
+        index: i64,
+        /// The number of actions.
+        count: usize,
+    },
+    /// Copy `copy`'s action does not fit the action space.
+    Action {
+        /// The copy's index.
+        copy: usize,
+        /// What is wrong with its action.
+        cause: ActionError,
+    },
+    /// `step` before the first `reset`.
+    NeedsReset,
+    /// A simulator refused a checked action (not expected to happen).
+    Env {
+        /// The copy's index.
+        copy: usize,
+        /// The simulator's error.
+        cause: EnvError,
+    },
+}
+
+impl fmt::Display for BatchError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BatchError::Shape(message) => f.write_str(message),
+            BatchError::Index { copy, index, count } => write!(
+                f,
+                "environment {copy}: action index {index} is out of range: the env has {count} actions (0..{})",
+                count - 1
+            ),
+            BatchError::Action { copy, cause } => write!(f, "environment {copy}: {cause}"),
+            BatchError::NeedsReset => f.write_str("reset the vector environment before the first step"),
+            BatchError::Env { copy, cause } => write!(f, "environment {copy}: {cause}"),
+        }
+    }
+}
+
+/// One call's results, one entry per copy (observations row by row).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BatchStep {
+    /// The observations, `n × obs_dim`, as float32.
+    pub obs: Vec<f32>,
+    /// The rewards (0 for a copy that was reset).
+    pub rewards: Vec<f64>,
+    /// Whether each copy's episode terminated.
+    pub terminated: Vec<bool>,
+    /// Whether each copy's episode was truncated (its own limit, or the batch's step limit).
+    pub truncated: Vec<bool>,
+    /// The simulator frames each copy ran (0 for a reset).
+    pub frames: Vec<u32>,
+    /// The parameters as each copy executed them, `n × max_param_dim`, padded with zeros (all
+    /// zeros for a copy that was reset).
+    pub executed: Vec<f64>,
+    /// Whether each copy was reset in this call instead of stepped.
+    pub was_reset: Vec<bool>,
+    /// For each copy whose episode ended in this call, its outcome `(label, success)`.
+    pub outcomes: Vec<Option<(&'static str, bool)>>,
+}
+
+/// N live simulators of one domain and variant.
+pub struct BatchSim {
+    envs: Vec<BoxedEnv>,
+    domain: Domain,
+    steps: Vec<u32>,
+    ended: Vec<bool>,
+    limit: Option<u32>,
+    started: bool,
+    actions: Vec<ParamAction>,
+    scratch: Vec<f64>,
+    max_dim: usize,
+}
+
+impl BatchSim {
+    /// `n` copies of `domain` in `variant`, each truncated after `limit` decisions (`None`: only
+    /// the simulator's own limit). No episode runs until [`BatchSim::reset`].
+    pub fn new(domain: Domain, variant: Variant, n: usize, limit: Option<u32>) -> Self {
+        let envs: Vec<BoxedEnv> = (0..n).map(|i| build_live_env(domain, variant, i as u64)).collect();
+        let max_dim = envs.first().map_or(0, |env| env.action_space().max_param_dim());
+        Self {
+            envs,
+            domain,
+            steps: vec![0; n],
+            ended: vec![false; n],
+            limit,
+            started: false,
+            actions: (0..n).map(|_| ParamAction::new(0, Vec::with_capacity(max_dim))).collect(),
+            scratch: Vec::with_capacity(max_dim),
+            max_dim,
+        }
+    }
+
+    /// The number of copies.
+    pub fn len(&self) -> usize {
+        self.envs.len()
+    }
+
+    /// Whether there are no copies.
+    pub fn is_empty(&self) -> bool {
+        self.envs.is_empty()
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> Domain {
+        self.domain
+    }
+
+    /// The longest parameter vector of any action.
+    pub fn max_param_dim(&self) -> usize {
+        self.max_dim
+    }
+
+    /// The observation length.
+    pub fn obs_dim(&self) -> usize {
+        self.envs.first().map_or(0, |env| env.observation_space().dim())
+    }
+
+    /// Copy `i`'s raw simulator state.
+    pub fn state(&self, i: usize) -> Option<&[f64]> {
+        self.envs.get(i).map(|env| env.state())
+    }
+
+    /// Starts an episode in every copy; `seeds[i] = Some(s)` reseeds copy `i` first, `None`
+    /// continues its stream. Returns the observations, `n × obs_dim`.
+    pub fn reset(&mut self, seeds: &[Option<u64>]) -> Result<Vec<f32>, BatchError> {
+        if seeds.len() != self.len() {
+            return Err(BatchError::Shape(format!("{} seeds for {} environments", seeds.len(), self.len())));
+        }
+        let mut obs = Vec::with_capacity(self.len() * self.obs_dim());
+        for (env, seed) in self.envs.iter_mut().zip(seeds) {
+            obs.extend(env.reset(*seed).iter().map(|&v| v as f32));
+        }
+        self.steps.fill(0);
+        self.ended.fill(false);
+        self.started = true;
+        Ok(obs)
+    }
+
+    /// One decision in every copy: copy `i` carries out `(indices[i], its row of params)`, or
+    /// is reset if its episode ended in the previous call (its action is then ignored).
+    /// Every action is checked before any copy moves, so an error leaves all copies as they were.
+    pub fn step(&mut self, indices: &[i64], params: &BatchParams<'_>) -> Result<BatchStep, BatchError> {
+        if !self.started {
+            return Err(BatchError::NeedsReset);
+        }
+        let n = self.len();
+        if indices.len() != n {
+            return Err(BatchError::Shape(format!("{} action indices for {n} environments", indices.len())));
+        }
+        if let Some(env) = self.envs.first() {
+            params.check_shapes(n, env.action_space())?;
+        }
+        self.load_actions(indices, params)?;
+        self.step_loaded()
+    }
+
+    /// Fills the action of every copy that will step, checking it.
+    fn load_actions(&mut self, indices: &[i64], params: &BatchParams<'_>) -> Result<(), BatchError> {
+        for (i, &index) in indices.iter().enumerate() {
+            if self.ended[i] {
+                continue;
+            }
+            let space = self.envs[i].action_space();
+            let count = space.num_actions();
+            let a = usize::try_from(index).ok().filter(|&a| a < count).ok_or(BatchError::Index {
+                copy: i,
+                index,
+                count,
+            })?;
+            params.row_into(i, a, space.actions()[a].params.dim(), &mut self.scratch);
+            self.actions[i].set(a, &self.scratch);
+            space.check(&self.actions[i]).map_err(|cause| BatchError::Action { copy: i, cause })?;
+        }
+        Ok(())
+    }
+
+    fn step_loaded(&mut self) -> Result<BatchStep, BatchError> {
+        let n = self.len();
+        let mut out = BatchStep {
+            obs: Vec::with_capacity(n * self.obs_dim()),
+            rewards: Vec::with_capacity(n),
+            terminated: Vec::with_capacity(n),
+            truncated: Vec::with_capacity(n),
+            frames: Vec::with_capacity(n),
+            executed: Vec::with_capacity(n * self.max_dim),
+            was_reset: Vec::with_capacity(n),
+            outcomes: Vec::with_capacity(n),
+        };
+        for i in 0..n {
+            let env = &mut self.envs[i];
+            if self.ended[i] {
+                out.obs.extend(env.reset(None).iter().map(|&v| v as f32));
+                out.rewards.push(0.0);
+                out.terminated.push(false);
+                out.truncated.push(false);
+                out.frames.push(0);
+                out.executed.extend(std::iter::repeat_n(0.0, self.max_dim));
+                out.was_reset.push(true);
+                out.outcomes.push(None);
+                self.steps[i] = 0;
+                self.ended[i] = false;
+                continue;
+            }
+            let step = env.step(&self.actions[i]).map_err(|cause| BatchError::Env { copy: i, cause })?;
+            self.steps[i] += 1;
+            let truncated = step.truncated || self.limit.is_some_and(|limit| self.steps[i] >= limit);
+            out.obs.extend(step.obs.iter().map(|&v| v as f32));
+            out.rewards.push(step.reward);
+            out.terminated.push(step.terminated);
+            out.truncated.push(truncated);
+            out.frames.push(step.frames);
+            out.executed.extend_from_slice(step.executed);
+            out.executed.extend(std::iter::repeat_n(0.0, self.max_dim - step.executed.len()));
+            out.was_reset.push(false);
+            self.ended[i] = step.terminated || truncated;
+            out.outcomes.push(env.outcome().map(|o| (o.label, o.success)));
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use numpy::ndarray::Array2;
+
+    use super::*;
+
+    fn compact(rows: &[&[f64]]) -> Array2<f64> {
+        let width = rows.iter().map(|r| r.len()).max().unwrap_or(0);
+        Array2::from_shape_fn((rows.len(), width), |(i, j)| rows[i].get(j).copied().unwrap_or(0.0))
+    }
+
+    #[test]
+    fn each_copy_steps_as_a_single_env_with_the_same_seed() {
+        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 3, None);
+        let first = batch.reset(&[Some(10), Some(11), Some(12)]).unwrap();
+        let params = compact(&[&[20.0], &[300.0], &[5.0]]);
+        let out = batch.step(&[0, 1, 0], &BatchParams::Compact(params.view())).unwrap();
+        for (i, (index, x)) in [(0, 20.0), (1, 300.0), (0, 5.0)].into_iter().enumerate() {
+            let mut single = build_live_env(Domain::Platform, Variant::GymPort, 0);
+            let obs0: Vec<f32> = single.reset(Some(10 + i as u64)).iter().map(|&v| v as f32).collect();
+            assert_eq!(&first[i * 9..(i + 1) * 9], obs0.as_slice());
+            let step = single.step(&ParamAction::new(index, vec![x])).unwrap();
+            let obs: Vec<f32> = step.obs.iter().map(|&v| v as f32).collect();
+            assert_eq!(&out.obs[i * 9..(i + 1) * 9], obs.as_slice(), "copy {i}");
+            assert_eq!((out.rewards[i], out.frames[i]), (step.reward, step.frames), "copy {i}");
+        }
+    }
+
+    #[test]
+    fn an_ended_copy_is_reset_on_the_next_call_and_reports_reward_zero() {
+        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, Some(1));
+        batch.reset(&[Some(1), Some(2)]).unwrap();
+        let params = compact(&[&[10.0], &[10.0]]);
+        let ended = batch.step(&[0, 0], &BatchParams::Compact(params.view())).unwrap();
+        assert_eq!(ended.truncated, vec![true, true], "the batch's limit of 1 decision");
+        // The indices are ignored for copies being reset: even an invalid one.
+        let reset = batch.step(&[7, 7], &BatchParams::Compact(params.view())).unwrap();
+        assert_eq!(reset.was_reset, vec![true, true]);
+        assert_eq!((reset.rewards, reset.frames), (vec![0.0, 0.0], vec![0, 0]));
+        let again = batch.step(&[0, 0], &BatchParams::Compact(params.view())).unwrap();
+        assert_eq!(again.was_reset, vec![false, false]);
+    }
+
+    #[test]
+    fn the_per_action_layout_reads_the_chosen_actions_array() {
+        let mut a = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None);
+        let mut b = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None);
+        a.reset(&[Some(3), Some(4)]).unwrap();
+        b.reset(&[Some(3), Some(4)]).unwrap();
+        let kick = Array2::from_shape_vec((2, 2), vec![10.0, 1.0, 99.0, 99.0]).unwrap();
+        let shoot = Array2::from_shape_vec((2, 1), vec![-1.0, 0.5]).unwrap();
+        let per_action = BatchParams::PerAction(vec![kick.view(), shoot.view(), shoot.view()]);
+        let same = compact(&[&[10.0, 1.0], &[0.5]]);
+        let out_a = a.step(&[0, 2], &per_action).unwrap();
+        let out_b = b.step(&[0, 2], &BatchParams::Compact(same.view())).unwrap();
+        assert_eq!(out_a.obs, out_b.obs);
+        assert_eq!((out_a.rewards, out_a.frames), (out_b.rewards, out_b.frames));
+        assert_eq!(&out_a.executed[..3], &[10.0, 1.0, 0.5], "kick-to (10, 1), then shoot(0.5)");
+        assert_eq!(out_a.executed[3], 0.0, "shoot's one parameter is padded to two");
+    }
+
+    #[test]
+    fn a_bad_action_moves_no_copy() {
+        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, None);
+        let start = batch.reset(&[Some(1), Some(2)]).unwrap();
+        let state0 = batch.state(0).unwrap().to_vec();
+        let nan = compact(&[&[10.0], &[f64::NAN]]);
+        let err = batch.step(&[0, 0], &BatchParams::Compact(nan.view())).unwrap_err();
+        assert!(err.to_string().starts_with("environment 1: parameter 0 of action 0 (run) is NaN"), "{err}");
+        let fine = compact(&[&[10.0], &[10.0]]);
+        let err = batch.step(&[0, 3], &BatchParams::Compact(fine.view())).unwrap_err();
+        assert_eq!(err.to_string(), "environment 1: action index 3 is out of range: the env has 3 actions (0..2)");
+        let err = batch.step(&[0, -1], &BatchParams::Compact(fine.view())).unwrap_err();
+        assert!(matches!(err, BatchError::Index { copy: 1, index: -1, count: 3 }), "{err}");
+        assert_eq!(batch.state(0).unwrap(), state0.as_slice(), "copy 0 did not move");
+        let err = batch.step(&[0], &BatchParams::Compact(fine.view())).unwrap_err();
+        assert_eq!(err.to_string(), "1 action indices for 2 environments");
+        let narrow = Array2::<f64>::zeros((2, 0));
+        assert!(matches!(batch.step(&[0, 0], &BatchParams::Compact(narrow.view())), Err(BatchError::Shape(_))));
+        assert_eq!(start.len(), 18);
+    }
+
+    #[test]
+    fn stepping_before_reset_is_an_error() {
+        let mut batch = BatchSim::new(Domain::Goal, Variant::Original, 1, None);
+        let params = compact(&[&[0.0, 0.0]]);
+        assert_eq!(batch.step(&[0], &BatchParams::Compact(params.view())), Err(BatchError::NeedsReset));
+    }
+}
