@@ -2,16 +2,20 @@
 //!
 //! Built by maturin into `pamdp._core`: [`core_env::CoreEnv`], a Goal or Platform environment
 //! with seeded, zero or recorded noise and RGB rendering; [`vector::CoreVecEnv`], N copies
-//! stepped in one call ([`batch`] holds its logic); [`experiment::run_experiment`], `pamdp
-//! run` from Python; and the exceptions of [`errors`].
-//! The Gymnasium environments themselves are pure Python (`python/pamdp/envs.py`), because a
-//! `#[pyclass]` cannot subclass `gymnasium.Env`.
+//! stepped in one call ([`batch`] holds its logic); [`agent::CoreAgent`], one of the paper's
+//! learners, trained and queried from Python; [`experiment::run_experiment`], `pamdp run`
+//! from Python; and the exceptions of [`errors`].
+//! The Gymnasium environments and the stable-baselines3-style agents themselves are pure
+//! Python (`python/pamdp/envs.py`, `python/pamdp/agents.py`), because a `#[pyclass]` cannot
+//! subclass `gymnasium.Env`.
 
+pub mod agent;
 pub mod batch;
 pub mod core_env;
 pub mod errors;
 pub mod experiment;
 pub mod simulator;
+pub mod sink;
 pub mod vector;
 
 use pyo3::prelude::*;
@@ -23,8 +27,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<core_env::CoreEnv>()?;
     m.add_class::<vector::CoreVecEnv>()?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
+    m.add_class::<agent::CoreAgent>()?;
     m.add("Error", py.get_type::<errors::Error>())?;
     m.add("ResetNeeded", py.get_type::<errors::ResetNeeded>())?;
     m.add("ReplayMismatch", py.get_type::<errors::ReplayMismatch>())?;
+    m.add("AgentFileError", py.get_type::<errors::AgentFileError>())?;
+    m.add("TrainingError", py.get_type::<errors::TrainingError>())?;
     Ok(())
 }

@@ -10,18 +10,30 @@ Importing the package registers four Gymnasium environments::
 ``pamdp/Goal-v0`` and ``pamdp/Platform-v0`` follow the gym ports (gym-goal, gym-platform);
 ``pamdp/Goal-orig-v0`` and ``pamdp/Platform-orig-v0`` the paper author's original code.
 See :mod:`pamdp.envs` for the spaces.
+
+The paper's learners train on them with a stable-baselines3-style interface
+(:mod:`pamdp.agents`)::
+
+    agent = pamdp.QPAMDP("pamdp/Platform-orig-v0", seed=0)
+    record = agent.learn(20_000)
+    action, _ = agent.predict(obs)
 """
 
 from gymnasium.envs.registration import register, registry
 
-from pamdp._core import CoreEnv, Error, ReplayMismatch, ResetNeeded
+from pamdp._core import AgentFileError, CoreEnv, Error, ReplayMismatch, ResetNeeded, TrainingError
+from pamdp.agents import QPAMDP, EnacDirect, FixedSarsa, load_agent
 from pamdp.envs import GoalEnv, PamdpEnv, PlatformEnv
 from pamdp.experiments import run_experiment
 from pamdp.vector import GoalVectorEnv, PamdpVectorEnv, PlatformVectorEnv
 
 __all__ = [
     "ENV_IDS",
+    "QPAMDP",
+    "AgentFileError",
+    "EnacDirect",
     "Error",
+    "FixedSarsa",
     "GoalEnv",
     "GoalVectorEnv",
     "PamdpEnv",
@@ -30,6 +42,8 @@ __all__ = [
     "PlatformVectorEnv",
     "ReplayMismatch",
     "ResetNeeded",
+    "TrainingError",
+    "load_agent",
     "run_experiment",
 ]
 

@@ -1,6 +1,8 @@
 """Type stubs of the Rust extension module ``pamdp._core``."""
 
-from typing import Any
+import os
+from collections.abc import Callable, Sequence
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -13,6 +15,12 @@ class ResetNeeded(Error):
 
 class ReplayMismatch(Error):
     """A replayed step consumed a different number of noise draws than were recorded for it."""
+
+class AgentFileError(Error):
+    """An agent file that cannot be used: not a pamdp agent file, corrupted, or written by a newer pamdp."""
+
+class TrainingError(Error):
+    """Training could not go on: a non-finite TD error or gradient, a failed eNAC solve, an environment error."""
 
 class CoreEnv:
     """One Goal or Platform environment (no Gymnasium API: see ``pamdp.envs``)."""
@@ -85,3 +93,48 @@ def run_experiment(
     progress: bool = False,
 ) -> dict[str, Any]:
     """Runs an experiment config (a TOML path if ``from_file``, else JSON text); see ``pamdp.run_experiment``."""
+
+class CoreAgent:
+    """One of the paper's learners (no stable-baselines3 API: see ``pamdp.agents``)."""
+
+    def __init__(self, preset: str, seed: int = 0, overrides_json: str | None = None) -> None: ...
+    def learn(
+        self, episodes: int, callback: Callable[[dict[str, Any]], bool | None] | None = None
+    ) -> dict[str, np.ndarray]:
+        """Columns ``episode`` (int64), ``phase`` (str), ``return`` (float64), ``success`` (bool),
+        ``decisions`` and ``frames`` (int64)."""
+    @overload
+    def predict(self, obs: Sequence[float], deterministic: bool = True) -> tuple[int, np.ndarray]: ...
+    @overload
+    def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[Any, np.ndarray]:
+        """``(index, params)`` for one observation, ``(indices, params)`` for a 2-D batch."""
+    def save(self, path: str | os.PathLike[str]) -> None: ...
+    @staticmethod
+    def load(path: str | os.PathLike[str], seed: int = 0) -> CoreAgent: ...
+    @property
+    def preset_name(self) -> str: ...
+    @property
+    def preset_json(self) -> str: ...
+    @property
+    def algorithm(self) -> str:
+        """``"qpamdp"``, ``"direct-enac"`` or ``"fixed-sarsa"``."""
+    @property
+    def domain(self) -> str: ...
+    @property
+    def variant(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def trained_episodes(self) -> int: ...
+    @property
+    def observation_dim(self) -> int: ...
+    @property
+    def num_actions(self) -> int: ...
+    @property
+    def param_dims(self) -> list[int]: ...
+    @property
+    def omega(self) -> np.ndarray:
+        """Shape ``(num_actions, num_features)``."""
+    @property
+    def theta(self) -> list[np.ndarray]:
+        """One 1-D array per discrete action."""

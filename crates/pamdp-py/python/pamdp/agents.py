@@ -1,0 +1,358 @@
+"""The paper's learners with a stable-baselines3-style interface, trained by the Rust core.
+
+::
+
+    import gymnasium as gym
+    import pamdp
+
+    agent = pamdp.QPAMDP("pamdp/Goal-orig-v0", seed=1)
+    record = agent.learn(20_000)            # numpy columns, one row per training episode
+    env = gym.make("pamdp/Goal-orig-v0")
+    obs, _ = env.reset(seed=0)
+    action, _ = agent.predict(obs)          # the greedy (index, params)
+    obs, reward, terminated, truncated, info = env.step(action)
+    agent.save("goal-agent.json")
+    agent = pamdp.load_agent("goal-agent.json")
+
+Every agent is a built-in preset of ``pamdp presets`` (the environment, features, policies
+and hyper-parameters of one algorithm), chosen from the environment and the class or named
+with ``preset=``, adjusted by keyword arguments: nested dicts of preset fields, e.g.
+``QPAMDP("pamdp/Goal-orig-v0", algorithm={"sarsa": {"lambda": 0.5}})``.
+
+An agent trains on its own environment inside the core, seeded as ``pamdp train --seed``
+seeds a run: ``QPAMDP(preset=p, seed=s).learn(n)`` runs the episodes of
+``pamdp train --preset p --seed s --episodes n``. An environment passed to the constructor
+only selects the preset; it is not stepped.
+
+Differences from stable-baselines3: ``learn`` counts episodes, not time steps, and returns the
+training record (SB3 returns ``self``); the record of the last call is also kept as
+:attr:`BaseAgent.history`. A callback is a plain callable ``callback(record) -> bool | None``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+
+from pamdp import _core
+
+ENV_VARIANTS = {
+    "pamdp/Goal-v0": ("goal", "gym-port"),
+    "pamdp/Platform-v0": ("platform", "gym-port"),
+    "pamdp/Goal-orig-v0": ("goal", "original"),
+    "pamdp/Platform-orig-v0": ("platform", "original"),
+}
+"""The registered environment ids with their domain and variant."""
+
+DEFAULT_ENV = "pamdp/Platform-v0"
+"""The environment an agent is for when neither ``env`` nor ``preset`` is given."""
+
+Record = dict[str, np.ndarray]
+"""A training record: the columns ``episode``, ``phase``, ``return``, ``success``,
+``decisions``, ``frames``, one row per training episode."""
+
+Callback = Callable[[dict[str, Any]], "bool | None"]
+"""Called after every training episode with that episode's row of the record (Python
+scalars); returning ``False`` stops training."""
+
+_SEED_LIMIT = 2**64
+
+AgentT = TypeVar("AgentT", bound="BaseAgent")
+
+
+class BaseAgent:
+    """An agent of one of the paper's algorithms over a :class:`pamdp._core.CoreAgent`.
+
+    Use the subclasses :class:`QPAMDP`, :class:`EnacDirect` and :class:`FixedSarsa`.
+    """
+
+    ALGORITHM: ClassVar[str]
+    """The serde tag of the presets this class runs (``pamdp presets``' ``algorithm.kind``)."""
+
+    _PRESET_STEM: ClassVar[str] = ""
+    """The class's part of its built-in presets' names: ``{domain}-{stem}-orig``."""
+
+    history: Record | None
+    """The record of the last :meth:`learn` call (``None`` before the first)."""
+
+    def __init__(
+        self,
+        env: Any = None,
+        *,
+        preset: str | None = None,
+        seed: int = 0,
+        **overrides: Any,
+    ) -> None:
+        """An untrained agent for ``env`` (a registered id or an environment made from one).
+
+        ``env=None`` means the preset's environment if ``preset`` is given, else
+        :data:`DEFAULT_ENV`. ``preset`` names any built-in preset of this class's algorithm;
+        without it the preset follows from the environment. ``overrides`` are preset fields
+        (nested dicts) merged into the preset. ``seed`` seeds training and sampled predictions.
+        """
+        wanted = None if env is None else env_domain_variant(env)
+        name = preset if preset is not None else self._default_preset(*(wanted or ENV_VARIANTS[DEFAULT_ENV]))
+        self._init_core(_core.CoreAgent(name, _check_seed(seed), _overrides_json(overrides)), wanted)
+
+    def _default_preset(self, domain: str, variant: str) -> str:
+        """The built-in preset of this class for ``domain`` in ``variant``."""
+        if variant != "original":
+            raise ValueError(
+                f"{type(self).__name__}'s presets are for the original variants (pamdp/Goal-orig-v0, "
+                f"pamdp/Platform-orig-v0), not the gym port {_env_id(domain, variant)}"
+            )
+        return f"{domain}-{self._PRESET_STEM}-orig"
+
+    def _init_core(self, core: _core.CoreAgent, wanted: tuple[str, str] | None) -> None:
+        if core.algorithm != self.ALGORITHM:
+            raise ValueError(
+                f"preset {core.preset_name!r} runs the {core.algorithm} algorithm, but {type(self).__name__} runs "
+                f"{self.ALGORITHM}; use {_class_for(core.algorithm).__name__} or another preset"
+            )
+        if wanted is not None and wanted != (core.domain, core.variant):
+            raise ValueError(
+                f"preset {core.preset_name!r} is for {_env_id(core.domain, core.variant)}, not {_env_id(*wanted)}"
+            )
+        self._core = core
+        self.history = None
+
+    def learn(self, total_episodes: int, callback: Callback | None = None) -> Record:
+        """Trains for a budget of ``total_episodes`` training episodes and returns their record.
+
+        Each call runs the algorithm's schedule from its start (Q-PAMDP: the initial Sarsa
+        episodes, then the cycles) on the current weights; the environment and random
+        streams go on from the previous call. Q-PAMDP's presets need at least their initial
+        Sarsa episodes plus one eNAC batch (``ValueError`` otherwise); the gym-port presets may
+        run a few episodes past the budget to finish an eNAC batch, as MP-DQN does.
+
+        ``callback(row)`` runs after every episode; returning ``False`` stops training there,
+        and an exception it raises stops training and propagates from here (the episodes
+        already run stay learned). The agent is busy while it trains: a callback that uses
+        it (``predict``, ``save``, a property) gets ``RuntimeError``, so monitor training
+        through the rows. ``record["episode"]`` counts on over successive calls;
+        ``record["phase"]`` is a numpy array of str: ``init``, ``enac``, ``relearn`` or
+        ``sarsa``. Ctrl-C interrupts training with ``KeyboardInterrupt``.
+        """
+        episodes = _check_count("total_episodes", total_episodes)
+        record = self._core.learn(episodes, callback)
+        self.history = record
+        return record
+
+    def predict(self, observation: Any, deterministic: bool = True) -> tuple[tuple[Any, np.ndarray], None]:
+        """The action for ``observation`` and, as stable-baselines3's second value, ``None``.
+
+        For one observation ``(obs_dim,)`` the action is ``(index, params)`` with ``params`` a
+        float64 array of that action's parameters, which every pamdp environment's ``step``
+        accepts in both action formats; for a batch ``(n, obs_dim)`` it is
+        ``(indices (n,), params (n, max_param_dim))`` with each row's parameters zero-padded.
+        ``deterministic`` gives the paper's greedy action (τ = 0, mean parameters), otherwise
+        it is sampled from the policy at τ = 1 from the agent's own prediction stream.
+        Observations of the wrong length or with NaN or infinite values raise ``ValueError``.
+        """
+        return self._core.predict(observation, bool(deterministic)), None
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Writes the agent file (JSON: the preset, ω, θ and the trained episodes)."""
+        self._core.save(os.fspath(path))
+
+    @classmethod
+    def load(cls: type[AgentT], path: str | os.PathLike[str], seed: int = 0) -> AgentT:
+        """The agent saved in ``path``, to act or train on, its streams seeded by ``seed``.
+
+        A missing file raises ``FileNotFoundError``, a file that is no usable agent file
+        :class:`pamdp.AgentFileError`, an agent of another algorithm ``ValueError``.
+        """
+        core = _core.CoreAgent.load(os.fspath(path), _check_seed(seed))
+        if core.algorithm != cls.ALGORITHM:
+            raise ValueError(
+                f"{os.fspath(path)} holds a {core.algorithm} agent, but {cls.__name__} loads {cls.ALGORITHM} "
+                f"agents; use {_class_for(core.algorithm).__name__}.load or pamdp.load_agent"
+            )
+        return cls._from_core(core)
+
+    @classmethod
+    def _from_core(cls: type[AgentT], core: _core.CoreAgent) -> AgentT:
+        agent = cls.__new__(cls)
+        agent._init_core(core, None)
+        return agent
+
+    @property
+    def core(self) -> _core.CoreAgent:
+        """The Rust agent."""
+        return self._core
+
+    @property
+    def preset(self) -> dict[str, Any]:
+        """The complete preset, overrides included (a fresh dict on every access)."""
+        preset: dict[str, Any] = json.loads(self._core.preset_json)
+        return preset
+
+    @property
+    def preset_name(self) -> str:
+        """The built-in preset's name."""
+        return self._core.preset_name
+
+    @property
+    def env_id(self) -> str:
+        """The registered environment id of the preset's domain and variant."""
+        return _env_id(self._core.domain, self._core.variant)
+
+    @property
+    def seed(self) -> int:
+        """The seed of the agent's streams."""
+        return self._core.seed
+
+    @property
+    def trained_episodes(self) -> int:
+        """The training episodes that produced the weights, over every :meth:`learn` call."""
+        return self._core.trained_episodes
+
+    @property
+    def omega(self) -> np.ndarray:
+        """A copy of ω, shape ``(num_actions, num_features)``."""
+        return self._core.omega
+
+    @property
+    def theta(self) -> list[np.ndarray]:
+        """A copy of θ: one 1-D array per discrete action (the agent file's layout)."""
+        return self._core.theta
+
+    def __repr__(self) -> str:
+        """Class, preset and trained episodes."""
+        return f"{type(self).__name__}(preset={self.preset_name!r}, trained_episodes={self.trained_episodes})"
+
+
+class QPAMDP(BaseAgent):
+    """Q-PAMDP(k): Sarsa(λ) on the discrete actions and eNAC on their parameters, alternating.
+
+    ``k`` picks the schedule on the original variants: ``1`` (the default: one eNAC update,
+    then a few Sarsa episodes, per cycle) or ``math.inf`` / ``"inf"`` (eNAC updates until
+    convergence, as the paper's code approximates it). On the gym ports the only preset is
+    MP-DQN's (``{domain}-qpamdp-mpdqn``), a Q-PAMDP(∞) schedule.
+    """
+
+    ALGORITHM = "qpamdp"
+
+    def __init__(
+        self,
+        env: Any = None,
+        *,
+        k: int | float | str | None = None,
+        preset: str | None = None,
+        seed: int = 0,
+        **overrides: Any,
+    ) -> None:
+        """See :class:`BaseAgent`; ``k`` (``1`` or ``math.inf``) cannot be given with ``preset``."""
+        if k is not None and preset is not None:
+            raise ValueError("give k or preset, not both: a preset fixes its schedule")
+        self._k = _qpamdp_k(k)
+        super().__init__(env, preset=preset, seed=seed, **overrides)
+
+    def _default_preset(self, domain: str, variant: str) -> str:
+        if variant == "original":
+            return f"{domain}-qpamdp-inf-orig" if self._k == "inf" else f"{domain}-qpamdp1-orig"
+        if self._k == "1":
+            raise ValueError(
+                f"there is no Q-PAMDP(1) preset for the gym port {_env_id(domain, variant)}: use "
+                f"{_env_id(domain, 'original')} for the paper's Q-PAMDP(1), or name a preset with preset="
+            )
+        return f"{domain}-qpamdp-mpdqn"
+
+
+class EnacDirect(BaseAgent):
+    """Direct eNAC policy search over the discrete and the parameter weights together.
+
+    Its presets are for the original variants only (``pamdp/Goal-orig-v0``,
+    ``pamdp/Platform-orig-v0``).
+    """
+
+    ALGORITHM = "direct-enac"
+    _PRESET_STEM = "enac"
+
+
+class FixedSarsa(BaseAgent):
+    """Sarsa(λ) over the discrete actions with the parameter policy fixed at its start θ0.
+
+    Its presets are for the original variants only (``pamdp/Goal-orig-v0``,
+    ``pamdp/Platform-orig-v0``).
+    """
+
+    ALGORITHM = "fixed-sarsa"
+    _PRESET_STEM = "fixed-sarsa"
+
+
+AGENT_CLASSES: tuple[type[BaseAgent], ...] = (QPAMDP, EnacDirect, FixedSarsa)
+"""The agent classes, one per algorithm."""
+
+
+def load_agent(path: str | os.PathLike[str], seed: int = 0) -> BaseAgent:
+    """The agent saved in ``path`` as an instance of its algorithm's class."""
+    core = _core.CoreAgent.load(os.fspath(path), _check_seed(seed))
+    return _class_for(core.algorithm)._from_core(core)
+
+
+def env_domain_variant(env: Any) -> tuple[str, str]:
+    """The ``(domain, variant)`` of a registered id or of an environment made from one."""
+    if isinstance(env, str):
+        if env not in ENV_VARIANTS:
+            raise ValueError(f"unknown environment {env!r}; the pamdp environments are {', '.join(ENV_VARIANTS)}")
+        return ENV_VARIANTS[env]
+    core = getattr(getattr(env, "unwrapped", env), "core", None)
+    if not isinstance(core, _core.CoreEnv):
+        raise TypeError(f"env must be a pamdp environment id or an environment made from one, got {type(env).__name__}")
+    return core.domain, core.variant
+
+
+def _env_id(domain: str, variant: str) -> str:
+    return next(env_id for env_id, dv in ENV_VARIANTS.items() if dv == (domain, variant))
+
+
+def _class_for(algorithm: str) -> type[BaseAgent]:
+    return next(cls for cls in AGENT_CLASSES if cls.ALGORITHM == algorithm)
+
+
+def _qpamdp_k(k: Any) -> str | None:
+    """``k`` as ``"1"``, ``"inf"`` or ``None`` (the variant's default)."""
+    if k is None:
+        return None
+    if isinstance(k, str) and k.strip().lower() in ("inf", "infinity", "∞"):
+        return "inf"
+    if isinstance(k, (int, float, np.integer, np.floating)) and not isinstance(k, (bool, np.bool_)):
+        if k == 1:
+            return "1"
+        if k == math.inf:
+            return "inf"
+    raise ValueError(
+        f"k must be 1 or math.inf (Q-PAMDP(1) or Q-PAMDP(∞)), got {k!r}; for other schedules use overrides"
+    )
+
+
+def _check_count(name: str, value: Any) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    if value < 0:
+        raise ValueError(f"{name} must not be negative, got {value}")
+    return int(value)
+
+
+def _check_seed(seed: Any) -> int:
+    value = _check_count("seed", seed)
+    if value >= _SEED_LIMIT:
+        raise ValueError(f"seed must be below 2**64, got {value}")
+    return value
+
+
+def _overrides_json(overrides: dict[str, Any]) -> str | None:
+    """The keyword overrides as the JSON object the core merges (numpy scalars as numbers)."""
+    return json.dumps(overrides, default=_json_scalar, allow_nan=False) if overrides else None
+
+
+def _json_scalar(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"override values must be JSON values (numbers, strings, lists, dicts), got {type(value).__name__}")
