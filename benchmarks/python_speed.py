@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import time
@@ -72,9 +73,9 @@ def single_env(env_id, seconds, sample_from_space):
     return decisions / (time.perf_counter() - start)
 
 
-def vector_env(env_id, num_envs, seconds):
-    """Decisions and env steps per second of ``gym.make_vec`` (one thread)."""
-    env = gym.make_vec(env_id, num_envs=num_envs)
+def vector_env(env_id, num_envs, seconds, threads=1):
+    """Decisions and env steps per second of ``gym.make_vec`` on ``threads`` threads."""
+    env = gym.make_vec(env_id, num_envs=num_envs, num_threads=threads)
     env.reset(seed=0)
     boxes = env.single_action_space[1].spaces
     batches = random_batches(boxes, np.random.default_rng(0), num_envs, 64)
@@ -124,6 +125,12 @@ def main() -> None:
             results.append({"case": f"{env_id} gym.make_vec num_envs={num_envs}, one thread",
                             "decisions_per_s": decisions, "env_steps_per_s": steps,
                             "x_reference": decisions / reference})
+        cores = os.cpu_count() or 1
+        if cores > 1:
+            decisions, steps = vector_env(env_id, 1024, args.seconds, threads=cores)
+            results.append({"case": f"{env_id} gym.make_vec num_envs=1024, num_threads={cores}",
+                            "decisions_per_s": decisions, "env_steps_per_s": steps,
+                            "x_reference_per_core": decisions / reference / cores})
     if not args.skip_learn:
         for preset in LEARN_PRESETS:
             python = min(learn_from_python(preset) for _ in range(args.repeats))

@@ -9,6 +9,7 @@ use std::fmt;
 use numpy::ndarray::ArrayView2;
 use pamdp_core::{ActionError, EnvError, ParamAction, ParamActionSpace};
 use pamdp_domains::{Domain, Variant};
+use rayon::prelude::*;
 
 use crate::simulator::{BoxedEnv, build_live_env};
 
@@ -135,46 +136,122 @@ pub struct BatchStep {
     pub outcomes: Vec<Option<(&'static str, bool)>>,
 }
 
-/// N live simulators of one domain and variant.
+/// One copy's scalar results of a call.
+#[derive(Debug, Clone, Copy, Default)]
+struct CopyStep {
+    reward: f64,
+    terminated: bool,
+    truncated: bool,
+    frames: u32,
+    was_reset: bool,
+    outcome: Option<(&'static str, bool)>,
+}
+
+/// One simulator with its action buffer and its episode's progress.
+struct Instance {
+    env: BoxedEnv,
+    action: ParamAction,
+    steps: u32,
+    ended: bool,
+}
+
+impl Instance {
+    /// Steps the copy with its loaded action, or resets it if its episode ended; writes its
+    /// observation and executed parameters into its rows.
+    fn advance(
+        &mut self,
+        limit: Option<u32>,
+        out: &mut CopyStep,
+        obs: &mut [f32],
+        executed: &mut [f64],
+    ) -> Result<(), EnvError> {
+        if self.ended {
+            write_f32(obs, self.env.reset(None));
+            executed.fill(0.0);
+            *out = CopyStep { was_reset: true, ..CopyStep::default() };
+            self.steps = 0;
+            self.ended = false;
+            return Ok(());
+        }
+        let step = self.env.step(&self.action)?;
+        self.steps += 1;
+        let truncated = step.truncated || limit.is_some_and(|limit| self.steps >= limit);
+        let (reward, terminated, frames) = (step.reward, step.terminated, step.frames);
+        write_f32(obs, step.obs);
+        executed.fill(0.0);
+        executed[..step.executed.len()].copy_from_slice(step.executed);
+        self.ended = terminated || truncated;
+        let outcome = self.env.outcome().map(|o| (o.label, o.success));
+        *out = CopyStep { reward, terminated, truncated, frames, was_reset: false, outcome };
+        Ok(())
+    }
+}
+
+/// One copy with its rows of the outputs, as the stepping loops zip them.
+type WorkItem<'a> = (((&'a mut Instance, &'a mut CopyStep), &'a mut [f32]), &'a mut [f64]);
+
+fn write_f32(out: &mut [f32], values: &[f64]) {
+    for (o, &v) in out.iter_mut().zip(values) {
+        *o = v as f32;
+    }
+}
+
+/// N live simulators of one domain and variant, stepped on one thread or on a pool of them
+/// (each copy owns its random stream, so the results do not depend on the number of threads).
 pub struct BatchSim {
-    envs: Vec<BoxedEnv>,
+    copies: Vec<Instance>,
     domain: Domain,
-    steps: Vec<u32>,
-    ended: Vec<bool>,
     limit: Option<u32>,
     started: bool,
-    actions: Vec<ParamAction>,
     scratch: Vec<f64>,
+    obs_dim: usize,
     max_dim: usize,
+    pool: Option<rayon::ThreadPool>,
 }
 
 impl BatchSim {
     /// `n` copies of `domain` in `variant`, each truncated after `limit` decisions (`None`: only
-    /// the simulator's own limit). No episode runs until [`BatchSim::reset`].
-    pub fn new(domain: Domain, variant: Variant, n: usize, limit: Option<u32>) -> Self {
-        let envs: Vec<BoxedEnv> = (0..n).map(|i| build_live_env(domain, variant, i as u64)).collect();
-        let max_dim = envs.first().map_or(0, |env| env.action_space().max_param_dim());
-        Self {
-            envs,
+    /// the simulator's own limit), stepped on `threads` threads (1: the caller's). No episode
+    /// runs until [`BatchSim::reset`].
+    pub fn new(domain: Domain, variant: Variant, n: usize, limit: Option<u32>, threads: usize) -> Result<Self, String> {
+        let copies: Vec<Instance> = (0..n)
+            .map(|i| {
+                let env = build_live_env(domain, variant, i as u64);
+                let action = ParamAction::new(0, Vec::with_capacity(env.action_space().max_param_dim()));
+                Instance { env, action, steps: 0, ended: false }
+            })
+            .collect();
+        let first = copies.first().map(|c| &c.env);
+        let pool = match threads {
+            0 => return Err("num_threads must be at least 1".into()),
+            1 => None,
+            _ => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| format!("thread pool: {e}"))?,
+            ),
+        };
+        Ok(Self {
+            obs_dim: first.map_or(0, |env| env.observation_space().dim()),
+            max_dim: first.map_or(0, |env| env.action_space().max_param_dim()),
+            copies,
             domain,
-            steps: vec![0; n],
-            ended: vec![false; n],
             limit,
             started: false,
-            actions: (0..n).map(|_| ParamAction::new(0, Vec::with_capacity(max_dim))).collect(),
-            scratch: Vec::with_capacity(max_dim),
-            max_dim,
-        }
+            scratch: Vec::new(),
+            pool,
+        })
     }
 
     /// The number of copies.
     pub fn len(&self) -> usize {
-        self.envs.len()
+        self.copies.len()
     }
 
     /// Whether there are no copies.
     pub fn is_empty(&self) -> bool {
-        self.envs.is_empty()
+        self.copies.is_empty()
     }
 
     /// The domain.
@@ -189,12 +266,12 @@ impl BatchSim {
 
     /// The observation length.
     pub fn obs_dim(&self) -> usize {
-        self.envs.first().map_or(0, |env| env.observation_space().dim())
+        self.obs_dim
     }
 
     /// Copy `i`'s raw simulator state.
     pub fn state(&self, i: usize) -> Option<&[f64]> {
-        self.envs.get(i).map(|env| env.state())
+        self.copies.get(i).map(|c| c.env.state())
     }
 
     /// Starts an episode in every copy; `seeds[i] = Some(s)` reseeds copy `i` first, `None`
@@ -203,12 +280,12 @@ impl BatchSim {
         if seeds.len() != self.len() {
             return Err(BatchError::Shape(format!("{} seeds for {} environments", seeds.len(), self.len())));
         }
-        let mut obs = Vec::with_capacity(self.len() * self.obs_dim());
-        for (env, seed) in self.envs.iter_mut().zip(seeds) {
-            obs.extend(env.reset(*seed).iter().map(|&v| v as f32));
+        let mut obs = vec![0.0; self.len() * self.obs_dim];
+        for ((copy, seed), row) in self.copies.iter_mut().zip(seeds).zip(obs.chunks_mut(self.obs_dim.max(1))) {
+            write_f32(row, copy.env.reset(*seed));
+            copy.steps = 0;
+            copy.ended = false;
         }
-        self.steps.fill(0);
-        self.ended.fill(false);
         self.started = true;
         Ok(obs)
     }
@@ -224,8 +301,8 @@ impl BatchSim {
         if indices.len() != n {
             return Err(BatchError::Shape(format!("{} action indices for {n} environments", indices.len())));
         }
-        if let Some(env) = self.envs.first() {
-            params.check_shapes(n, env.action_space())?;
+        if let Some(copy) = self.copies.first() {
+            params.check_shapes(n, copy.env.action_space())?;
         }
         self.load_actions(indices, params)?;
         self.step_loaded()
@@ -233,11 +310,11 @@ impl BatchSim {
 
     /// Fills the action of every copy that will step, checking it.
     fn load_actions(&mut self, indices: &[i64], params: &BatchParams<'_>) -> Result<(), BatchError> {
-        for (i, &index) in indices.iter().enumerate() {
-            if self.ended[i] {
+        for (i, (copy, &index)) in self.copies.iter_mut().zip(indices).enumerate() {
+            if copy.ended {
                 continue;
             }
-            let space = self.envs[i].action_space();
+            let space = copy.env.action_space();
             let count = space.num_actions();
             let a = usize::try_from(index).ok().filter(|&a| a < count).ok_or(BatchError::Index {
                 copy: i,
@@ -245,54 +322,52 @@ impl BatchSim {
                 count,
             })?;
             params.row_into(i, a, space.actions()[a].params.dim(), &mut self.scratch);
-            self.actions[i].set(a, &self.scratch);
-            space.check(&self.actions[i]).map_err(|cause| BatchError::Action { copy: i, cause })?;
+            copy.action.set(a, &self.scratch);
+            space.check(&copy.action).map_err(|cause| BatchError::Action { copy: i, cause })?;
         }
         Ok(())
     }
 
     fn step_loaded(&mut self) -> Result<BatchStep, BatchError> {
         let n = self.len();
-        let mut out = BatchStep {
-            obs: Vec::with_capacity(n * self.obs_dim()),
-            rewards: Vec::with_capacity(n),
-            terminated: Vec::with_capacity(n),
-            truncated: Vec::with_capacity(n),
-            frames: Vec::with_capacity(n),
-            executed: Vec::with_capacity(n * self.max_dim),
-            was_reset: Vec::with_capacity(n),
-            outcomes: Vec::with_capacity(n),
+        let (obs_width, exec_width) = (self.obs_dim.max(1), self.max_dim.max(1));
+        let mut results = vec![CopyStep::default(); n];
+        let mut obs = vec![0.0f32; n * obs_width];
+        let mut executed = vec![0.0; n * exec_width];
+        let limit = self.limit;
+        let work = |(((copy, out), obs), executed): WorkItem<'_>| copy.advance(limit, out, obs, executed);
+        let stepped = match &self.pool {
+            None => self
+                .copies
+                .iter_mut()
+                .zip(results.iter_mut())
+                .zip(obs.chunks_mut(obs_width))
+                .zip(executed.chunks_mut(exec_width))
+                .map(work)
+                .enumerate()
+                .try_for_each(|(copy, r)| r.map_err(|cause| BatchError::Env { copy, cause })),
+            Some(pool) => pool.install(|| {
+                self.copies
+                    .par_iter_mut()
+                    .zip(results.par_iter_mut())
+                    .zip(obs.par_chunks_mut(obs_width))
+                    .zip(executed.par_chunks_mut(exec_width))
+                    .map(work)
+                    .enumerate()
+                    .try_for_each(|(copy, r)| r.map_err(|cause| BatchError::Env { copy, cause }))
+            }),
         };
-        for i in 0..n {
-            let env = &mut self.envs[i];
-            if self.ended[i] {
-                out.obs.extend(env.reset(None).iter().map(|&v| v as f32));
-                out.rewards.push(0.0);
-                out.terminated.push(false);
-                out.truncated.push(false);
-                out.frames.push(0);
-                out.executed.extend(std::iter::repeat_n(0.0, self.max_dim));
-                out.was_reset.push(true);
-                out.outcomes.push(None);
-                self.steps[i] = 0;
-                self.ended[i] = false;
-                continue;
-            }
-            let step = env.step(&self.actions[i]).map_err(|cause| BatchError::Env { copy: i, cause })?;
-            self.steps[i] += 1;
-            let truncated = step.truncated || self.limit.is_some_and(|limit| self.steps[i] >= limit);
-            out.obs.extend(step.obs.iter().map(|&v| v as f32));
-            out.rewards.push(step.reward);
-            out.terminated.push(step.terminated);
-            out.truncated.push(truncated);
-            out.frames.push(step.frames);
-            out.executed.extend_from_slice(step.executed);
-            out.executed.extend(std::iter::repeat_n(0.0, self.max_dim - step.executed.len()));
-            out.was_reset.push(false);
-            self.ended[i] = step.terminated || truncated;
-            out.outcomes.push(env.outcome().map(|o| (o.label, o.success)));
-        }
-        Ok(out)
+        stepped?;
+        Ok(BatchStep {
+            obs,
+            rewards: results.iter().map(|r| r.reward).collect(),
+            terminated: results.iter().map(|r| r.terminated).collect(),
+            truncated: results.iter().map(|r| r.truncated).collect(),
+            frames: results.iter().map(|r| r.frames).collect(),
+            executed,
+            was_reset: results.iter().map(|r| r.was_reset).collect(),
+            outcomes: results.iter().map(|r| r.outcome).collect(),
+        })
     }
 }
 
@@ -309,7 +384,7 @@ mod tests {
 
     #[test]
     fn each_copy_steps_as_a_single_env_with_the_same_seed() {
-        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 3, None);
+        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 3, None, 1).unwrap();
         let first = batch.reset(&[Some(10), Some(11), Some(12)]).unwrap();
         let params = compact(&[&[20.0], &[300.0], &[5.0]]);
         let out = batch.step(&[0, 1, 0], &BatchParams::Compact(params.view())).unwrap();
@@ -326,7 +401,7 @@ mod tests {
 
     #[test]
     fn an_ended_copy_is_reset_on_the_next_call_and_reports_reward_zero() {
-        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, Some(1));
+        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, Some(1), 1).unwrap();
         batch.reset(&[Some(1), Some(2)]).unwrap();
         let params = compact(&[&[10.0], &[10.0]]);
         let ended = batch.step(&[0, 0], &BatchParams::Compact(params.view())).unwrap();
@@ -341,8 +416,8 @@ mod tests {
 
     #[test]
     fn the_per_action_layout_reads_the_chosen_actions_array() {
-        let mut a = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None);
-        let mut b = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None);
+        let mut a = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 1).unwrap();
+        let mut b = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 1).unwrap();
         a.reset(&[Some(3), Some(4)]).unwrap();
         b.reset(&[Some(3), Some(4)]).unwrap();
         let kick = Array2::from_shape_vec((2, 2), vec![10.0, 1.0, 99.0, 99.0]).unwrap();
@@ -359,7 +434,7 @@ mod tests {
 
     #[test]
     fn a_bad_action_moves_no_copy() {
-        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, None);
+        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, None, 1).unwrap();
         let start = batch.reset(&[Some(1), Some(2)]).unwrap();
         let state0 = batch.state(0).unwrap().to_vec();
         let nan = compact(&[&[10.0], &[f64::NAN]]);
@@ -380,8 +455,25 @@ mod tests {
 
     #[test]
     fn stepping_before_reset_is_an_error() {
-        let mut batch = BatchSim::new(Domain::Goal, Variant::Original, 1, None);
+        let mut batch = BatchSim::new(Domain::Goal, Variant::Original, 1, None, 1).unwrap();
         let params = compact(&[&[0.0, 0.0]]);
         assert_eq!(batch.step(&[0], &BatchParams::Compact(params.view())), Err(BatchError::NeedsReset));
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_number_of_threads() {
+        let run = |threads| {
+            let mut batch = BatchSim::new(Domain::Goal, Variant::GymPort, 37, None, threads).unwrap();
+            let mut all = vec![batch.reset(&(0..37).map(|i| Some(100 + i)).collect::<Vec<_>>()).unwrap()];
+            let params = Array2::from_shape_fn((37, 2), |(i, j)| (i * 3 + j) as f64 % 7.0 - 2.0);
+            for t in 0..40 {
+                let indices: Vec<i64> = (0..37).map(|i| (i + t) % 3).collect();
+                let out = batch.step(&indices, &BatchParams::Compact(params.view())).unwrap();
+                all.push(out.obs);
+            }
+            all
+        };
+        assert_eq!(run(1), run(3));
+        assert!(BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 0).is_err());
     }
 }

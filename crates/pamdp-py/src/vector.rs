@@ -37,10 +37,16 @@ pub struct CoreVecEnv {
 #[pymethods]
 impl CoreVecEnv {
     /// `num_envs` copies of `domain` in `variant`, each truncated after `max_episode_steps`
-    /// decisions (`None`: only the simulator's own limit).
+    /// decisions (`None`: only the simulator's own limit), stepped on `num_threads` threads.
     #[new]
-    #[pyo3(signature = (domain, variant = "gym-port", num_envs = 1, max_episode_steps = None))]
-    fn new(domain: &str, variant: &str, num_envs: usize, max_episode_steps: Option<u32>) -> PyResult<Self> {
+    #[pyo3(signature = (domain, variant = "gym-port", num_envs = 1, max_episode_steps = None, num_threads = 1))]
+    fn new(
+        domain: &str,
+        variant: &str,
+        num_envs: usize,
+        max_episode_steps: Option<u32>,
+        num_threads: usize,
+    ) -> PyResult<Self> {
         let domain: Domain = domain.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
         let variant: Variant = variant.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
         if num_envs == 0 {
@@ -50,7 +56,8 @@ impl CoreVecEnv {
             return Err(PyValueError::new_err("max_episode_steps must be at least 1 (or None)"));
         }
         Ok(Self {
-            batch: BatchSim::new(domain, variant, num_envs, max_episode_steps),
+            batch: BatchSim::new(domain, variant, num_envs, max_episode_steps, num_threads)
+                .map_err(PyValueError::new_err)?,
             renderer: FrameRenderer::for_domain(domain),
         })
     }
@@ -74,7 +81,8 @@ impl CoreVecEnv {
     /// layout) or a single `(num_envs, max_d)` array. Returns `(obs, rewards, terminated,
     /// truncated, frames, executed, was_reset, success, labels)`: `executed` the parameters as
     /// executed, `(num_envs, max_d)` padded with zeros; `labels` naming the outcome of each copy
-    /// whose episode ended, in copy order; `success` true where it was the task's.
+    /// whose episode ended, in copy order; `success` true where it was the task's. The GIL is
+    /// released while the copies step.
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -88,7 +96,8 @@ impl CoreVecEnv {
             1 => BatchParams::Compact(views[0].view()),
             _ => BatchParams::PerAction(views.iter().map(|v| v.view()).collect()),
         };
-        let out = self.batch.step(&indices, &layout).map_err(batch_error)?;
+        let batch = &mut self.batch;
+        let out = py.detach(|| batch.step(&indices, &layout)).map_err(batch_error)?;
         step_tuple(py, out, self.batch.obs_dim(), self.batch.max_param_dim())
     }
 

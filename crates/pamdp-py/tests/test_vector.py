@@ -103,6 +103,19 @@ def test_the_compact_layout_equals_the_per_action_layout():
             np.testing.assert_array_equal(x, y)
 
 
+def test_results_do_not_depend_on_the_number_of_threads():
+    one = gym.make_vec("pamdp/Goal-v0", num_envs=50)
+    three = gym.make_vec("pamdp/Goal-v0", num_envs=50, num_threads=3)
+    np.testing.assert_array_equal(one.reset(seed=2)[0], three.reset(seed=2)[0])
+    one.action_space.seed(4)
+    for _ in range(100):
+        actions = one.action_space.sample()
+        for x, y in zip(one.step(actions)[:4], three.step(actions)[:4]):
+            np.testing.assert_array_equal(x, y)
+    with pytest.raises(ValueError, match="num_threads"):
+        gym.make_vec("pamdp/Goal-v0", num_envs=2, num_threads=0)
+
+
 def test_seeding_repeats_and_an_unseeded_reset_continues():
     vec = gym.make_vec("pamdp/Goal-v0", num_envs=3)
     first = vec.reset(seed=9)[0]

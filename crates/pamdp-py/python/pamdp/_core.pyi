@@ -56,7 +56,12 @@ class CoreVecEnv:
     """N copies of one Goal or Platform environment (no Gymnasium API: see ``pamdp.vector``)."""
 
     def __init__(
-        self, domain: str, variant: str = "gym-port", num_envs: int = 1, max_episode_steps: int | None = None
+        self,
+        domain: str,
+        variant: str = "gym-port",
+        num_envs: int = 1,
+        max_episode_steps: int | None = None,
+        num_threads: int = 1,
     ) -> None: ...
     @property
     def num_envs(self) -> int: ...

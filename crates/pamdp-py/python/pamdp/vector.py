@@ -35,7 +35,11 @@ _SEED_LIMIT = 2**63
 
 
 class PamdpVectorEnv(VectorEnv):
-    """``num_envs`` copies of a parameterized-action environment, backed by ``CoreVecEnv``."""
+    """``num_envs`` copies of a parameterized-action environment, backed by ``CoreVecEnv``.
+
+    ``num_threads`` threads step the copies (the GIL is released meanwhile); each copy has its
+    own random stream, so the results are the same whatever the number of threads.
+    """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20, "autoreset_mode": AutoresetMode.NEXT_STEP}
 
@@ -47,11 +51,14 @@ class PamdpVectorEnv(VectorEnv):
         action_format: str = "tuple",
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
+        num_threads: int = 1,
     ) -> None:
+        if isinstance(num_threads, bool) or not isinstance(num_threads, (int, np.integer)) or num_threads < 1:
+            raise ValueError(f"num_threads must be a positive integer, got {num_threads!r}")
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         single = PamdpEnv(domain, variant, action_format, render_mode)
-        self.core = _core.CoreVecEnv(domain, variant, int(num_envs), max_episode_steps)
+        self.core = _core.CoreVecEnv(domain, variant, int(num_envs), max_episode_steps, int(num_threads))
         self.num_envs = int(num_envs)
         self.action_format = action_format
         self.render_mode = render_mode
