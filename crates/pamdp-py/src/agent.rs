@@ -22,7 +22,9 @@ use pamdp_linear::presets::{self, Preset};
 use pamdp_linear::saved::AgentFileError;
 use pamdp_linear::{Algorithm, EpisodeRecord, LearnError, LinearAgent, OverrideError, ParamError, SavedAgent, Trainer};
 
-use crate::errors::{agent_file_error, learn_error, value_error};
+use pamdp_render::{RenderOptions, check_size, record_agent, render_episode};
+
+use crate::errors::{agent_file_error, learn_error, render_error, value_error};
 use crate::sink::{PySink, records_to_columns};
 
 /// The most training records [`AgentCore::learn`] reserves room for up front: a huge budget
@@ -266,6 +268,44 @@ impl CoreAgent {
                 "an observation is 1-D (obs_dim,) or a 2-D batch (n, obs_dim), got {n} dimensions"
             ))),
         }
+    }
+
+    /// Draws one episode of the agent on its preset's environment, live noise seeded by `seed`,
+    /// into `out_dir` as `pamdp render --agent` does: `episode.png`, `episode.svg`,
+    /// `episode.gif` (every simulator frame) and `trajectory.csv`. Greedy if `deterministic`,
+    /// else sampled at τ = 1. Returns the four paths and the episode's `decisions`, `frames`,
+    /// `outcome` and `return`.
+    #[pyo3(signature = (out_dir, seed = 0, deterministic = true, size = None))]
+    fn render_episode<'py>(
+        &self,
+        py: Python<'py>,
+        out_dir: PathBuf,
+        seed: u64,
+        deterministic: bool,
+        size: Option<(u32, u32)>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if let Some((width, height)) = size {
+            check_size(width, height).map_err(render_error)?;
+        }
+        let mut agent = self.core.agent().clone();
+        let spec = self.core.preset().env;
+        let options = RenderOptions { frame_size: size, ..RenderOptions::default() };
+        let (trajectory, files) = py
+            .detach(|| {
+                let trajectory = record_agent(&mut agent, &spec, seed, !deterministic)?;
+                let files = render_episode(&trajectory, &out_dir, &options)?;
+                Ok((trajectory, files))
+            })
+            .map_err(render_error)?;
+        let dict = PyDict::new(py);
+        for (key, path) in ["png", "svg", "gif", "csv"].into_iter().zip(files.all()) {
+            dict.set_item(key, path.display().to_string())?;
+        }
+        dict.set_item("decisions", trajectory.decisions.len())?;
+        dict.set_item("frames", trajectory.frame_count())?;
+        dict.set_item("outcome", trajectory.outcome.clone())?;
+        dict.set_item("return", trajectory.total_return())?;
+        Ok(dict)
     }
 
     /// Writes the agent file.

@@ -46,9 +46,14 @@ pub fn env_error(err: EnvError) -> PyErr {
     }
 }
 
-/// The Python exception for a frame that could not be drawn.
+/// The Python exception for a frame or file that could not be drawn: a bad size is a
+/// `ValueError`, a file that could not be written an `OSError`, anything else a [`Error`].
 pub fn render_error(err: RenderError) -> PyErr {
-    Error::new_err(err.to_string())
+    match err {
+        RenderError::Io { path, cause } => os_error(&path.display().to_string(), &cause),
+        RenderError::Size { .. } => PyValueError::new_err(err.to_string()),
+        other => Error::new_err(other.to_string()),
+    }
 }
 
 /// The Python exception for an agent file that could not be read or written: the operating

@@ -6,6 +6,7 @@ import os
 import signal
 import threading
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -361,3 +362,19 @@ def test_the_core_agent_matches_the_stubbed_names():
     assert (core.algorithm, core.domain, core.variant, core.seed) == ("qpamdp", "platform", "gym-port", 3)
     assert (core.observation_dim, core.num_actions, core.param_dims) == (9, 3, [1, 1, 1])
     assert core.omega.shape == (3, 2401) and [len(t) for t in core.theta] == [10, 10, 10]
+
+
+def test_render_episode_writes_the_pictures_of_a_trained_agents_episode(tmp_path):
+    agent = pamdp.FixedSarsa("pamdp/Platform-orig-v0", seed=0)
+    agent.learn(300)
+    result = agent.render_episode(tmp_path / "ep", seed=4)
+    for key in ("png", "svg", "gif", "csv"):
+        assert Path(result[key]).is_file() and Path(result[key]).stat().st_size > 0, key
+    assert Path(result["gif"]).read_bytes()[:6] == b"GIF89a"
+    assert result["decisions"] >= 1 and result["frames"] >= result["decisions"]
+    assert result["outcome"] is not None
+    assert agent.render_episode(tmp_path / "again", seed=4)["return"] == result["return"]
+    rows = Path(result["csv"]).read_text().strip().splitlines()
+    assert len(rows) == result["frames"] + 1, "a header and one row per frame, the initial state included"
+    with pytest.raises(ValueError, match="too small"):
+        agent.render_episode(tmp_path / "tiny", size=(4, 4))

@@ -17,6 +17,7 @@
 //! (Gymnasium's `render_mode="rgb_array"`). Text uses the bundled DejaVu Sans font
 //! ([`font`]); GIFs use a fixed palette ([`gif`]). World-to-image transforms are in [`view`].
 
+pub mod agent_episode;
 pub mod error;
 pub mod font;
 mod frame;
@@ -35,6 +36,7 @@ use plotters::prelude::{BitMapBackend, DrawingBackend, IntoDrawingArea, SVGBacke
 
 use pamdp_domains::Domain;
 
+pub use agent_episode::record_agent;
 pub use error::RenderError;
 pub use frame::{FrameRenderer, check_size};
 pub use trajectory::{Decision, RecordingEnv, Trajectory, from_golden, record_episode};

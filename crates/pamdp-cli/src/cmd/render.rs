@@ -5,12 +5,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, anyhow, bail};
-use pamdp_core::ParamAction;
-use pamdp_core::seed::{derive_seed, rng_from_seed};
 use pamdp_domains::replay::parse_episode;
 use pamdp_linear::presets;
-use pamdp_linear::{EnvSpec, LinearAgent, SavedAgent};
-use pamdp_render::{RecordingEnv, RenderOptions, Trajectory, check_size, from_golden, record_episode, render_episode};
+use pamdp_linear::{LinearAgent, SavedAgent};
+use pamdp_render::{RenderOptions, Trajectory, check_size, from_golden, record_agent, render_episode};
 
 /// Options of `pamdp render`.
 #[derive(Debug, clap::Args)]
@@ -112,14 +110,14 @@ pub fn record(source: &Source) -> Result<Trajectory> {
         Source::Replay { file, episode } => record_replay(file, *episode),
         Source::Agent { file, seed, sampled } => {
             let saved = SavedAgent::load(file)?;
-            let agent = saved.to_agent().with_context(|| format!("{}", file.display()))?;
-            record_agent(agent, &saved.preset.env, *seed, *sampled)
+            let mut agent = saved.to_agent().with_context(|| format!("{}", file.display()))?;
+            Ok(record_agent(&mut agent, &saved.preset.env, *seed, *sampled)?)
         }
         Source::Preset { name, seed, sampled } => {
             let preset = presets::by_name(name)?;
-            let agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)
+            let mut agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)
                 .with_context(|| format!("preset `{name}`"))?;
-            record_agent(agent, &preset.env, *seed, *sampled)
+            Ok(record_agent(&mut agent, &preset.env, *seed, *sampled)?)
         }
     }
 }
@@ -135,16 +133,6 @@ fn record_replay(file: &PathBuf, episode: usize) -> Result<Trajectory> {
         .ok_or_else(|| anyhow!("{name} has no episode {episode} (episodes count from 0)"))?;
     let golden = parse_episode(json, line + 1).with_context(|| format!("{name}"))?;
     from_golden(&golden).with_context(|| format!("{name}, episode {episode}"))
-}
-
-/// One episode of `agent` on the environment `spec` seeded with `seed`.
-fn record_agent(mut agent: LinearAgent, spec: &EnvSpec, seed: u64, sampled: bool) -> Result<Trajectory> {
-    let mut env = RecordingEnv::from_seed(spec.domain, spec.variant, spec.max_steps, seed);
-    let mut rng = rng_from_seed(derive_seed(seed, "render-agent", 0));
-    let policy = |obs: &[f64]| -> ParamAction {
-        if sampled { agent.act(obs, 1.0, &mut rng).clone() } else { agent.act_greedy(obs).clone() }
-    };
-    Ok(record_episode(&mut env, None, policy)?)
 }
 
 /// Parses `WxH`, e.g. `480x320`.

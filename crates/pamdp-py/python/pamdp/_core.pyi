@@ -113,6 +113,10 @@ class CoreAgent:
     @overload
     def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[Any, np.ndarray]:
         """``(index, params)`` for one observation, ``(indices, params)`` for a 2-D batch."""
+    def render_episode(
+        self, out_dir: str, seed: int = 0, deterministic: bool = True, size: tuple[int, int] | None = None
+    ) -> dict[str, Any]:
+        """Writes ``episode.png``, ``episode.svg``, ``episode.gif`` and ``trajectory.csv``."""
     def save(self, path: str | os.PathLike[str]) -> None: ...
     @staticmethod
     def load(path: str | os.PathLike[str], seed: int = 0) -> CoreAgent: ...

@@ -156,6 +156,26 @@ class BaseAgent:
         """
         return self._core.predict(observation, bool(deterministic)), None
 
+    def render_episode(
+        self,
+        out_dir: str | os.PathLike[str],
+        *,
+        seed: int = 0,
+        deterministic: bool = True,
+        size: tuple[int, int] | None = None,
+    ) -> dict[str, Any]:
+        """Draws one episode of the agent into ``out_dir``, as ``pamdp render --agent`` does.
+
+        The episode runs on the agent's own environment (its preset's domain and variant) with
+        live noise seeded by ``seed``, greedy if ``deterministic`` else sampled at τ = 1. Writes
+        ``episode.png`` and ``episode.svg`` (the whole episode's paths, decisions marked),
+        ``episode.gif`` (every simulator frame, captioned) and ``trajectory.csv`` (the state of
+        every frame); ``size`` is the GIF's ``(width, height)`` (the stills are twice as large).
+        Returns the four paths (keys ``png``, ``svg``, ``gif``, ``csv``) and the episode's
+        ``decisions``, ``frames``, ``outcome`` and ``return``.
+        """
+        return self._core.render_episode(os.fspath(out_dir), _check_seed(seed), bool(deterministic), size)
+
     def save(self, path: str | os.PathLike[str]) -> None:
         """Writes the agent file (JSON: the preset, ω, θ and the trained episodes)."""
         self._core.save(os.fspath(path))
