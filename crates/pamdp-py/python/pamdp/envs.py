@@ -72,7 +72,7 @@ class PamdpEnv(gym.Env):
         """The discrete actions' names, in index order."""
         return self.core.action_names
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts an episode; ``seed`` reseeds the simulator, ``None`` continues its stream.
 
         ``options`` is accepted for the Gymnasium API and must be ``None`` or empty.
@@ -85,7 +85,7 @@ class PamdpEnv(gym.Env):
         self._seeded = self._seeded or seed is not None
         return self.core.reset(seed), {}
 
-    def reset_to_state(self, state: Any, noise: list[list[float]] | None = None) -> tuple[np.ndarray, dict]:
+    def reset_to_state(self, state: Any, noise: list[list[float]] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts an episode from the raw simulator ``state`` (the golden files' layout).
 
         ``noise`` lists the unit draws each step consumes (``golden-format.md``); ``None``
@@ -96,7 +96,7 @@ class PamdpEnv(gym.Env):
         values = np.asarray(state, dtype=np.float64).reshape(-1).tolist()
         return self.core.reset_to_state(values, noise), {}
 
-    def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict]:
+    def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Carries out ``(index, parameters)`` in either action format."""
         index, params = self._parse_action(action)
         obs, reward, terminated, truncated, frames, executed = self.core.step(index, params)
@@ -122,7 +122,7 @@ class PamdpEnv(gym.Env):
     def close(self) -> None:
         """Releases nothing: the simulator holds no outside resources."""
 
-    def _make_action_space(self) -> spaces.Space:
+    def _make_action_space(self) -> spaces.Space[Any]:
         if self.action_format == "oneof":
             return spaces.OneOf(self._boxes)
         return spaces.Tuple((spaces.Discrete(len(self._boxes)), spaces.Tuple(self._boxes)))

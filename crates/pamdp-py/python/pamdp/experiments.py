@@ -10,8 +10,8 @@ from pamdp import _core
 
 
 def run_experiment(
-    config: str | os.PathLike | dict[str, Any],
-    out: str | os.PathLike | None = None,
+    config: str | os.PathLike[str] | dict[str, Any],
+    out: str | os.PathLike[str] | None = None,
     *,
     runs: int | None = None,
     episodes: int | None = None,

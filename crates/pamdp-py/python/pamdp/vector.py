@@ -71,7 +71,7 @@ class PamdpVectorEnv(VectorEnv):
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[np.ndarray, dict]:
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts an episode in every copy.
 
         ``seed`` is an integer (copy ``i`` is seeded with ``seed + i``), a list of one seed or
@@ -84,7 +84,7 @@ class PamdpVectorEnv(VectorEnv):
         super().reset(seed=seed if isinstance(seed, (int, np.integer)) else None)
         return self.core.reset(seeds), {}
 
-    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """One decision in every copy; see the module docs for the accepted action layouts."""
         indices, params = self._parse(actions)
         obs, rewards, terminated, truncated, frames, executed, was_reset, success, labels = self.core.step(
