@@ -116,6 +116,17 @@ def test_results_do_not_depend_on_the_number_of_threads():
         gym.make_vec("pamdp/Goal-v0", num_envs=2, num_threads=0)
 
 
+def test_rows_as_nested_lists_are_the_compact_layout_even_when_n_equals_the_action_count():
+    a = gym.make_vec("pamdp/Platform-v0", num_envs=3)
+    b = gym.make_vec("pamdp/Platform-v0", num_envs=3)
+    a.reset(seed=8)
+    b.reset(seed=8)
+    rows = a.step(([0, 1, 2], [[10.0], [200.0], [300.0]]))
+    arrays = b.step((np.array([0, 1, 2]), np.array([[10.0], [200.0], [300.0]])))
+    for x, y in zip(rows[:4], arrays[:4]):
+        np.testing.assert_array_equal(x, y)
+
+
 def test_seeding_repeats_and_an_unseeded_reset_continues():
     vec = gym.make_vec("pamdp/Goal-v0", num_envs=3)
     first = vec.reset(seed=9)[0]
@@ -157,6 +168,7 @@ def test_spaces_outcomes_and_rendering():
         ((np.array([0.5, 1.0]), np.zeros((2, 1))), TypeError, "must be integers"),
         ((np.array([0, 0]), "fast"), ValueError, "could not convert"),
         ("run", TypeError, "actions must be"),
+        ((np.array([0, 0]), [1.0, 2.0]), ValueError, "one (2, d_a) array per action or one (2, 1) array"),
         (((0, [1.0]), (1, [1.0, 2.0])), ValueError, "environment 1: action 1 takes a parameter vector of shape (1,)"),
     ],
 )

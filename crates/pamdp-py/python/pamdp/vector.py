@@ -143,9 +143,15 @@ class PamdpVectorEnv(VectorEnv):
         indices = np.asarray(indices)
         if indices.dtype.kind not in "iu":
             raise TypeError(f"the action indices must be integers, got dtype {indices.dtype}")
-        if isinstance(params, (tuple, list)) and len(params) == len(self._dims):
+        if isinstance(params, (tuple, list)) and len(params) == len(self._dims) and all(np.ndim(p) == 2 for p in params):
             return indices, [np.asarray(p, dtype=np.float64) for p in params]
-        return indices, [np.asarray(params, dtype=np.float64)]
+        compact = np.asarray(params, dtype=np.float64)
+        if compact.ndim != 2:
+            raise ValueError(
+                f"the parameters must be one ({self.num_envs}, d_a) array per action or one "
+                f"({self.num_envs}, {max(self._dims)}) array, got an array of shape {compact.shape}"
+            )
+        return indices, [compact]
 
     def _from_pairs(self, pairs: Any) -> tuple[np.ndarray, list[np.ndarray]]:
         indices = np.zeros(self.num_envs, dtype=np.int64)
