@@ -2,9 +2,6 @@
 
 import json
 import math
-import os
-import signal
-import threading
 import time
 from pathlib import Path
 
@@ -270,17 +267,13 @@ def test_a_callback_cannot_use_the_agent_while_it_trains():
     assert agent.trained_episodes == 1
 
 
-def test_ctrl_c_interrupts_training_without_a_callback():
+def test_ctrl_c_interrupts_training_without_a_callback(sigint_after):
     budget = 1_000_000  # about 10 s uninterrupted (a signal seen only after `learn` would still raise)
     agent = pamdp.FixedSarsa("pamdp/Platform-orig-v0")
-    timer = threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT))
     start = time.monotonic()
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            agent.learn(budget)
-    finally:
-        timer.cancel()
+    sigint_after(0.2)
+    with pytest.raises(KeyboardInterrupt):
+        agent.learn(budget)
     assert time.monotonic() - start < 2.0
     assert 0 < agent.trained_episodes < budget
 

@@ -79,14 +79,11 @@ def test_a_missing_file_and_a_directory_of_another_config(tmp_path):
     assert pamdp.run_experiment(other, tmp_path / "d", force=True)["seed"] == 6
 
 
-def test_ctrl_c_stops_the_runs_and_keeps_what_finished(tmp_path):
-    import os
-    import signal
-    import threading
+def test_ctrl_c_stops_the_runs_and_keeps_what_finished(tmp_path, sigint_after):
     import time
 
     long = {**SMALL, "name": "py-long", "preset": "goal-qpamdp1-orig", "runs": 4, "episodes": 200_000}
-    threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+    sigint_after(0.3)
     start = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
         pamdp.run_experiment(long, tmp_path / "stopped", jobs=1)

@@ -9,7 +9,6 @@ parameter vector and end flag must match.
 import json
 from pathlib import Path
 
-import numpy as np
 import pytest
 from conftest import make
 
