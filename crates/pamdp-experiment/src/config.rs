@@ -2,7 +2,7 @@
 //! episodes, the evaluation schedule and the master seed. Parsed strictly (unknown keys are
 //! errors) and validated once into a [`ResolvedConfig`].
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use pamdp_domains::{Domain, Variant};
 use pamdp_linear::presets;
@@ -153,6 +153,11 @@ pub struct ResolvedConfig {
 }
 
 impl ResolvedConfig {
+    /// Where `pamdp run` writes the results when no directory is given: `results/NAME`.
+    pub fn default_dir(&self) -> PathBuf {
+        Path::new("results").join(&self.name)
+    }
+
     /// Reads, resolves and validates the config file `path`.
     pub fn load(path: &Path, cli: CliOverrides) -> Result<Self, ExperimentError> {
         let text = std::fs::read_to_string(path).map_err(|e| ExperimentError::io(path, e))?;
@@ -214,9 +219,6 @@ fn config_error(path: &Path, message: String) -> ExperimentError {
 /// The preset with `overrides` merged into its fields; on error, the path of the offending key
 /// and the problem (`algorithm.sarsa.lamda`: unknown field …).
 fn merge_overrides(preset: &Preset, overrides: &toml::Table) -> Result<Preset, String> {
-    if overrides.is_empty() {
-        return Ok(preset.clone());
-    }
     let patch = serde_json::to_value(overrides).map_err(|e| format!("`: {e}"))?;
     apply_overrides(preset, &patch).map_err(|e| format!("{}`: {}", e.key, e.message))
 }

@@ -55,6 +55,11 @@ fn is_complete_for(dir: &Path, run: usize, request: &RunRequest) -> bool {
     is_complete(dir, run) && (!request.save_agents || agent_path(dir, run).is_file())
 }
 
+/// The default number of worker threads: the machine's cores.
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, usize::from)
+}
+
 /// How an experiment is run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RunRequest {

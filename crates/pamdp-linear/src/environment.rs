@@ -39,7 +39,7 @@ impl EnvSpec {
 
     /// A fresh environment with live noise seeded by `seed` (also used by the first
     /// `reset(None)`).
-    pub fn build(&self, seed: u64) -> Box<dyn Env + Send> {
+    pub fn build(&self, seed: u64) -> Box<dyn Env + Send + Sync> {
         match self.domain {
             Domain::Goal => Box::new(GoalEnv::from_seed(GoalParams::for_variant(self.variant), seed)),
             Domain::Platform => {

@@ -36,6 +36,15 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
+    /// The algorithm's serde tag, as preset files write it in `algorithm.kind`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Algorithm::Qpamdp(_) => "qpamdp",
+            Algorithm::DirectEnac(_) => "direct-enac",
+            Algorithm::FixedSarsa(_) => "fixed-sarsa",
+        }
+    }
+
     /// Checks every field once.
     pub fn validate(&self) -> Result<(), ParamError> {
         match self {

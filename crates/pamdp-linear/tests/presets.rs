@@ -262,3 +262,11 @@ fn the_same_seed_gives_bit_identical_episodes() {
     let (c, _) = run(4);
     assert_ne!(a, c);
 }
+
+#[test]
+fn the_algorithm_kinds_are_the_serde_tags() {
+    for preset in presets::all() {
+        let value = serde_json::to_value(preset.algorithm).unwrap();
+        assert_eq!(value["kind"], preset.algorithm.kind(), "{}", preset.name);
+    }
+}

@@ -9,7 +9,6 @@
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, PoisonError};
 
 use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -20,7 +19,7 @@ use pamdp_core::seed::{Rng, derive_seed, rng_from_seed};
 use pamdp_core::{Env, ParamAction};
 use pamdp_linear::presets::{self, Preset};
 use pamdp_linear::saved::AgentFileError;
-use pamdp_linear::{Algorithm, EpisodeRecord, LearnError, LinearAgent, OverrideError, ParamError, SavedAgent, Trainer};
+use pamdp_linear::{EpisodeRecord, LearnError, LinearAgent, OverrideError, ParamError, SavedAgent, Trainer};
 
 use pamdp_render::{RenderOptions, check_size, record_agent, render_episode};
 
@@ -56,9 +55,7 @@ pub enum ObservationError {
 pub struct AgentCore {
     seed: u64,
     trainer: Trainer,
-    /// Behind a mutex only so that the Python class is `Sync`; `&mut self` reaches it without
-    /// locking.
-    env: Mutex<Box<dyn Env + Send>>,
+    env: Box<dyn Env + Send + Sync>,
     rng: Rng,
     predict_rng: Rng,
     trained_episodes: u64,
@@ -88,7 +85,7 @@ impl AgentCore {
         Self {
             seed,
             trainer,
-            env: Mutex::new(env),
+            env,
             rng: rng_from_seed(derive_seed(seed, "agent", 0)),
             predict_rng: rng_from_seed(derive_seed(seed, "predict", 0)),
             trained_episodes,
@@ -136,8 +133,7 @@ impl AgentCore {
     ) -> Result<(), LearnError> {
         let before = records.len();
         records.reserve(usize::try_from(episodes.min(MAX_RESERVED_RECORDS)).unwrap_or(0) + 64);
-        let env = self.env.get_mut().unwrap_or_else(PoisonError::into_inner);
-        let result = self.trainer.train_until(env.as_mut(), episodes, &mut self.rng, &mut |record, _| {
+        let result = self.trainer.train_until(self.env.as_mut(), episodes, &mut self.rng, &mut |record, _| {
             records.push(*record);
             sink(record)
         });
@@ -189,15 +185,6 @@ fn override_error(err: OverrideError) -> PyErr {
         PyValueError::new_err(format!("invalid overrides: {}", err.message))
     } else {
         PyValueError::new_err(format!("invalid override {err}"))
-    }
-}
-
-/// The serde tag of the algorithm, as in preset files.
-pub fn algorithm_tag(algorithm: &Algorithm) -> &'static str {
-    match algorithm {
-        Algorithm::Qpamdp(_) => "qpamdp",
-        Algorithm::DirectEnac(_) => "direct-enac",
-        Algorithm::FixedSarsa(_) => "fixed-sarsa",
     }
 }
 
@@ -335,7 +322,7 @@ impl CoreAgent {
     /// The algorithm: `"qpamdp"`, `"direct-enac"` or `"fixed-sarsa"`.
     #[getter]
     fn algorithm(&self) -> &'static str {
-        algorithm_tag(&self.core.preset().algorithm)
+        self.core.preset().algorithm.kind()
     }
 
     /// The domain's name.
@@ -547,7 +534,7 @@ mod tests {
     fn sampled_actions_repeat_for_a_seed() {
         let draws = |seed| {
             let mut core = AgentCore::new(presets::by_name("goal-qpamdp-mpdqn").unwrap(), seed).unwrap();
-            let obs = core.env.get_mut().unwrap().reset(None).to_vec();
+            let obs = core.env.reset(None).to_vec();
             (0..20).map(|_| core.act(&obs, false).unwrap().clone()).collect::<Vec<_>>()
         };
         assert_eq!(draws(1), draws(1));
@@ -566,7 +553,7 @@ mod tests {
         assert_eq!(loaded.preset(), core.preset());
         assert_eq!(loaded.agent().omega().omega(), core.agent().omega().omega());
         assert_eq!(loaded.agent().policy().theta(), core.agent().policy().theta());
-        let obs = core.env.get_mut().unwrap().reset(None).to_vec();
+        let obs = core.env.reset(None).to_vec();
         assert_eq!(loaded.act(&obs, true).unwrap(), core.act(&obs, true).unwrap());
         assert_eq!(core_records(&mut loaded, 200).len(), 200, "a loaded agent trains on");
     }
@@ -582,18 +569,10 @@ mod tests {
     }
 
     #[test]
-    fn the_algorithm_tags_are_the_serde_tags() {
-        for preset in presets::all() {
-            let value = serde_json::to_value(preset.algorithm).unwrap();
-            assert_eq!(value["kind"], algorithm_tag(&preset.algorithm), "{}", preset.name);
-        }
-    }
-
-    #[test]
     fn overrides_change_the_preset() {
         let preset =
             resolve_preset("goal-fixed-sarsa-orig", Some(r#"{"algorithm": {"sarsa": {"lambda": 0.5}}}"#)).unwrap();
-        let Algorithm::FixedSarsa(p) = preset.algorithm else { unreachable!() };
+        let pamdp_linear::Algorithm::FixedSarsa(p) = preset.algorithm else { unreachable!() };
         assert_eq!(p.sarsa.lambda, 0.5);
         assert_eq!(resolve_preset("goal-enac-orig", None).unwrap(), presets::by_name("goal-enac-orig").unwrap());
     }

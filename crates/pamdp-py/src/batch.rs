@@ -55,8 +55,10 @@ impl BatchParams<'_> {
         Ok(())
     }
 
-    /// Copies copy `i`'s parameters for action `a` (of dimension `dim`) into `out`.
-    fn row_into(&self, i: usize, a: usize, dim: usize, out: &mut Vec<f64>) {
+    /// Sets `action` to `a` with copy `i`'s parameters for it (of dimension `dim`).
+    fn load_into(&self, i: usize, a: usize, dim: usize, action: &mut ParamAction) {
+        action.index = a;
+        let out = &mut action.params;
         out.clear();
         let row = match self {
             BatchParams::PerAction(arrays) => arrays[a].row(i),
@@ -108,8 +110,8 @@ impl fmt::Display for BatchError {
                 count - 1
             ),
             BatchError::Action { copy, cause } => write!(f, "environment {copy}: {cause}"),
-            BatchError::NeedsReset => f.write_str("reset the vector environment before the first step"),
             BatchError::Env { copy, cause } => write!(f, "environment {copy}: {cause}"),
+            BatchError::NeedsReset => f.write_str("reset the vector environment before the first step"),
         }
     }
 }
@@ -203,7 +205,6 @@ pub struct BatchSim {
     domain: Domain,
     limit: Option<u32>,
     started: bool,
-    scratch: Vec<f64>,
     obs_dim: usize,
     max_dim: usize,
     pool: Option<rayon::ThreadPool>,
@@ -239,7 +240,6 @@ impl BatchSim {
             domain,
             limit,
             started: false,
-            scratch: Vec::new(),
             pool,
         })
     }
@@ -321,8 +321,7 @@ impl BatchSim {
                 index,
                 count,
             })?;
-            params.row_into(i, a, space.actions()[a].params.dim(), &mut self.scratch);
-            copy.action.set(a, &self.scratch);
+            params.load_into(i, a, space.actions()[a].params.dim(), &mut copy.action);
             space.check(&copy.action).map_err(|cause| BatchError::Action { copy: i, cause })?;
         }
         Ok(())

@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 use pamdp_experiment::summary::{EvalSummaryRow, Stats, SummaryRow, read_eval_summary, read_summary};
 use pamdp_experiment::{
     CliOverrides, ExperimentConfig, ExperimentError, Progress, ResolvedConfig, RunReport, RunRequest, Shard,
-    run_experiment as run,
+    default_jobs, run_experiment as run,
 };
 
 use crate::errors::Error;
@@ -81,13 +81,8 @@ pub fn run_experiment<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cli = CliOverrides { runs, episodes, seed };
     let resolved = resolve(config, from_file, cli)?;
-    let dir = out.unwrap_or_else(|| PathBuf::from("results").join(&resolved.name));
-    let request = RunRequest {
-        jobs: jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)).max(1),
-        shard: Shard::ALL,
-        force,
-        save_agents,
-    };
+    let dir = out.unwrap_or_else(|| resolved.default_dir());
+    let request = RunRequest { jobs: jobs.unwrap_or_else(default_jobs).max(1), shard: Shard::ALL, force, save_agents };
     let reporter = PyProgress { verbose: progress, stop: AtomicBool::new(false), done: 0.into(), pending: 0.into() };
     let report = run_watching_signals(py, &resolved, &dir, &request, &reporter)?;
     summary_dict(py, &resolved, &dir, &report)

@@ -144,13 +144,9 @@ fn phase_column<'py>(py: Python<'py>, records: &[EpisodeRecord]) -> PyResult<Bou
     names.get_item(column(py, records, |r| phase_code(r.phase)))
 }
 
+/// The position of `phase` in [`PHASES`].
 fn phase_code(phase: Phase) -> u8 {
-    match phase {
-        Phase::Init => 0,
-        Phase::Enac => 1,
-        Phase::Relearn => 2,
-        Phase::Sarsa => 3,
-    }
+    PHASES.iter().position(|&p| p == phase).map_or(u8::MAX, |code| code as u8)
 }
 
 #[cfg(test)]

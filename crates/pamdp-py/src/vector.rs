@@ -89,8 +89,7 @@ impl CoreVecEnv {
         indices: PyArrayLike1<'py, i64, AllowTypeChange>,
         params: Vec<PyArrayLike2<'py, f64, AllowTypeChange>>,
     ) -> PyResult<VecStepTuple<'py>> {
-        let indices = indices.as_array();
-        let indices = indices.as_slice().map_or_else(|| indices.to_vec(), <[i64]>::to_vec);
+        let indices = indices.as_array().to_vec();
         let views: Vec<_> = params.iter().map(|p| p.as_array()).collect();
         let layout = match views.len() {
             1 => BatchParams::Compact(views[0].view()),

@@ -4,10 +4,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
+use pamdp_experiment::default_jobs;
 use pamdp_experiment::reproduce::{ReproduceRequest, reproduce};
 
 use super::progress::Reporter;
-use super::run::default_jobs;
 
 /// Options of `pamdp reproduce`.
 #[derive(Debug, clap::Args)]

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use pamdp_experiment::{CliOverrides, ResolvedConfig, RunRequest, Shard, run_experiment};
+use pamdp_experiment::{CliOverrides, ResolvedConfig, RunRequest, Shard, default_jobs, run_experiment};
 
 use super::progress::Reporter;
 
@@ -39,16 +39,11 @@ pub struct Args {
     save_agents: bool,
 }
 
-/// The default number of worker threads: the machine's cores.
-pub fn default_jobs() -> usize {
-    std::thread::available_parallelism().map_or(1, usize::from)
-}
-
 /// Runs the experiment and prints where its results are.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let cli = CliOverrides { runs: args.runs, episodes: args.episodes, seed: args.seed };
     let config = ResolvedConfig::load(&args.config, cli)?;
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&config.name));
+    let out = args.out.clone().unwrap_or_else(|| config.default_dir());
     let request = RunRequest {
         jobs: args.jobs.unwrap_or_else(default_jobs),
         shard: args.shard.unwrap_or(Shard::ALL),

@@ -23,7 +23,7 @@ from gymnasium.envs.registration import register, registry
 
 from pamdp._core import AgentFileError, CoreEnv, Error, ReplayMismatch, ResetNeeded, TrainingError
 from pamdp.agents import QPAMDP, EnacDirect, FixedSarsa, load_agent
-from pamdp.envs import GoalEnv, PamdpEnv, PlatformEnv
+from pamdp.envs import ENV_VARIANTS, GoalEnv, PamdpEnv, PlatformEnv
 from pamdp.experiments import run_experiment
 from pamdp.vector import GoalVectorEnv, PamdpVectorEnv, PlatformVectorEnv
 
@@ -47,28 +47,22 @@ __all__ = [
     "run_experiment",
 ]
 
-ENV_IDS = (
-    "pamdp/Goal-v0",
-    "pamdp/Platform-v0",
-    "pamdp/Goal-orig-v0",
-    "pamdp/Platform-orig-v0",
-)
+ENV_IDS = tuple(ENV_VARIANTS)
 """The registered environment ids."""
 
 
 def _register_all() -> None:
-    for env_id in ENV_IDS:
+    for env_id, (domain, variant) in ENV_VARIANTS.items():
         if env_id in registry:
             continue
-        name = env_id.split("/")[1].split("-")[0]
-        variant = "original" if "-orig-" in env_id else "gym-port"
+        name = domain.capitalize()
         register(
             id=env_id,
             entry_point=f"pamdp.envs:{name}Env",
             vector_entry_point=f"pamdp.vector:{name}VectorEnv",
             kwargs={"variant": variant},
             # The core's limit: Goal's 100th decision (also its own terminal), Platform's 200.
-            max_episode_steps=CoreEnv(name.lower(), variant).max_episode_steps,
+            max_episode_steps=CoreEnv(domain, variant).max_episode_steps,
         )
 
 

@@ -40,14 +40,7 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 
 from pamdp import _core
-
-ENV_VARIANTS = {
-    "pamdp/Goal-v0": ("goal", "gym-port"),
-    "pamdp/Platform-v0": ("platform", "gym-port"),
-    "pamdp/Goal-orig-v0": ("goal", "original"),
-    "pamdp/Platform-orig-v0": ("platform", "original"),
-}
-"""The registered environment ids with their domain and variant."""
+from pamdp.envs import ENV_VARIANTS
 
 DEFAULT_ENV = "pamdp/Platform-v0"
 """The environment an agent is for when neither ``env`` nor ``preset`` is given."""

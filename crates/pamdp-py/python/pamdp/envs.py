@@ -38,6 +38,14 @@ ACTION_FORMATS = ("tuple", "oneof")
 _SEED_LIMIT = 2**63
 """Seeds drawn for an unseeded first reset lie below this."""
 
+ENV_VARIANTS = {
+    "pamdp/Goal-v0": ("goal", "gym-port"),
+    "pamdp/Platform-v0": ("platform", "gym-port"),
+    "pamdp/Goal-orig-v0": ("goal", "original"),
+    "pamdp/Platform-orig-v0": ("platform", "original"),
+}
+"""The registered environment ids with their domain and variant."""
+
 
 class PamdpEnv(gym.Env):
     """A parameterized-action environment backed by :class:`pamdp._core.CoreEnv`."""

@@ -28,10 +28,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from pamdp import _core
-from pamdp.envs import PamdpEnv
-
-_SEED_LIMIT = 2**63
-"""Seeds drawn for an unseeded first reset lie below this."""
+from pamdp.envs import _SEED_LIMIT, PamdpEnv
 
 
 class PamdpVectorEnv(VectorEnv):
@@ -53,13 +50,10 @@ class PamdpVectorEnv(VectorEnv):
         max_episode_steps: int | None = None,
         num_threads: int = 1,
     ) -> None:
-        if isinstance(num_threads, bool) or not isinstance(num_threads, (int, np.integer)) or num_threads < 1:
-            raise ValueError(f"num_threads must be a positive integer, got {num_threads!r}")
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
+        num_threads = _positive_int("num_threads", num_threads)
+        self.num_envs = _positive_int("num_envs", num_envs)
         single = PamdpEnv(domain, variant, action_format, render_mode)
-        self.core = _core.CoreVecEnv(domain, variant, int(num_envs), max_episode_steps, int(num_threads))
-        self.num_envs = int(num_envs)
+        self.core = _core.CoreVecEnv(domain, variant, self.num_envs, max_episode_steps, num_threads)
         self.action_format = action_format
         self.render_mode = render_mode
         self.single_observation_space = single.observation_space
@@ -168,6 +162,12 @@ class PamdpVectorEnv(VectorEnv):
                 )
             params[i, : vector.shape[0]] = vector
         return indices, [params]
+
+
+def _positive_int(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    return int(value)
 
 
 def _is_pair_sequence(actions: Any, n: int) -> bool:
