@@ -15,7 +15,7 @@ fn presets_lists_every_preset_with_a_description() {
     let out = pamdp(&["presets"]);
     assert!(out.status.success());
     let stdout = text(&out.stdout);
-    for name in ["goal-qpamdp1-orig", "goal-qpamdp-mpdqn", "platform-enac-orig", "platform-fixed-sarsa-orig"] {
+    for name in ["goal-qpamdp1-orig", "goal-qpamdp-mpdqn", "platform-direct-enac-orig", "platform-fixed-sarsa-orig"] {
         let line = stdout.lines().find(|l| l.starts_with(name)).unwrap_or_else(|| panic!("{name} missing:\n{stdout}"));
         assert!(line.len() > name.len() + 20, "{line}");
     }
@@ -48,7 +48,7 @@ fn train_writes_a_reproducible_csv_and_ends_with_a_json_summary() {
     assert_eq!(csv_a, csv_b, "the same seed gives a byte-identical CSV");
     let csv = String::from_utf8(csv_a).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("episode,phase,return,goal,decisions,frames"));
+    assert_eq!(lines.next(), Some("episode,phase,return,success,distance,decisions,frames"));
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 2200);
     assert!(
@@ -98,9 +98,9 @@ fn train_refuses_bad_requests_readably() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("unknown preset `goal-qpamdp9`"), "{}", text(&out.stderr));
     let out = pamdp(&["train", "--preset", "platform-qpamdp-mpdqn", "--episodes", "100"]);
-    assert_eq!(out.status.code(), Some(2));
+    assert!(out.status.success(), "a run may be trained in parts");
     let stderr = text(&out.stderr);
-    assert!(stderr.contains("episodes") && stderr.contains("10050"), "{stderr}");
+    assert!(stderr.contains("warning") && stderr.contains("10050") && stderr.contains("--resume"), "{stderr}");
 }
 
 #[test]
@@ -118,9 +118,14 @@ fn train_saves_a_loadable_agent() {
     ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let saved: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    assert_eq!(saved["format"], "pamdp-agent");
+    assert_eq!(
+        (&saved["format"], &saved["format_version"], &saved["family"]),
+        (&"pamdp-agent".into(), &2.into(), &"linear".into())
+    );
     assert_eq!(saved["domain"], "platform");
     assert_eq!(saved["trained_episodes"], 300);
-    assert_eq!(saved["omega"].as_array().unwrap().len(), 3);
+    assert_eq!(saved["learner"]["omega"].as_array().unwrap().len(), 3);
+    assert_eq!(saved["learner"]["episodes"], 300);
     assert_eq!(saved["preset"]["name"], "platform-fixed-sarsa-orig");
+    assert_eq!(saved["session"]["budget"], 300);
 }

@@ -2,6 +2,7 @@
 
 use crate::action::ParamAction;
 use crate::error::EnvError;
+use crate::noise::NoiseState;
 use crate::space::{BoxSpace, ParamActionSpace};
 
 /// What one [`Env::step`] (one agent decision) produced.
@@ -54,6 +55,9 @@ pub struct Outcome {
 ///   step leaves the environment unchanged.
 /// * Observations of episodes started by `reset` lie inside [`Env::observation_space`].
 /// * An episode lasts at most [`Env::max_episode_steps`] steps.
+///
+/// Two capabilities are optional (their defaults say "not supported"): recording every simulated
+/// frame (for drawing episodes) and saving / restoring the random stream (for resuming training).
 pub trait Env {
     /// The environment's name, e.g. `goal`.
     fn name(&self) -> &'static str;
@@ -73,4 +77,31 @@ pub trait Env {
     fn state(&self) -> &[f64];
     /// How the episode ended, once it has ended (`None` while it runs or before a reset).
     fn outcome(&self) -> Option<Outcome>;
+
+    /// Switches the recording of every simulated frame on or off; returns whether this
+    /// environment records frames (the default: it does not).
+    fn record_frames(&mut self, on: bool) -> bool {
+        let _ = on;
+        false
+    }
+
+    /// While recording: the raw state ([`Env::state`] layout) after every simulated frame of the
+    /// last step, flattened. Empty otherwise.
+    fn recorded_frames(&self) -> &[f64] {
+        &[]
+    }
+
+    /// Where the environment's random stream stands, if it draws from a generator (live noise):
+    /// what a saved training session records so that the stream continues exactly.
+    fn noise_state(&self) -> Option<NoiseState> {
+        None
+    }
+
+    /// Continues the random stream from `state` (taken by [`Env::noise_state`] of an environment
+    /// of the same kind). Fails with [`EnvError::NoiseNotRestorable`], changing nothing, when the
+    /// environment's randomness is not a generator.
+    fn restore_noise(&mut self, state: &NoiseState) -> Result<(), EnvError> {
+        let _ = state;
+        Err(EnvError::NoiseNotRestorable { env: self.name() })
+    }
 }

@@ -61,7 +61,7 @@ pub enum SpaceError {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ActionError {
     /// The discrete action index is not one of the space's actions.
-    #[error("unknown action index {index}: the action space has {count} actions (0..={last})", last = count - 1)]
+    #[error("{}", unknown_action(index, *count))]
     UnknownAction {
         /// The index that was given.
         index: usize,
@@ -92,6 +92,15 @@ pub enum ActionError {
         /// The offending value.
         value: f64,
     },
+}
+
+/// The message of an action index that is not one of a space's `count` actions: also for
+/// indices from outside Rust that are not even a `usize` (a negative Python integer).
+pub fn unknown_action(index: &dyn std::fmt::Display, count: usize) -> String {
+    format!(
+        "unknown action index {index}: the action space has {count} actions (indices 0 to {})",
+        count.saturating_sub(1)
+    )
 }
 
 /// A recorded noise stream that does not match what the simulator asked for.
@@ -158,4 +167,120 @@ pub enum EnvError {
     /// The noise source did not match the simulator's draws (replay only).
     #[error(transparent)]
     Noise(#[from] NoiseError),
+    /// A random stream was to be restored, but the environment's randomness is not a generator.
+    #[error("the {env} environment does not draw from a generator, so its random stream cannot be restored")]
+    NoiseNotRestorable {
+        /// The environment's name.
+        env: &'static str,
+    },
+}
+
+/// A hyper-parameter, budget or definition that cannot be used, naming the field.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("invalid parameter `{field}`: {message}")]
+pub struct ParamError {
+    /// The field's path, e.g. `algorithm.sarsa.lambda`.
+    pub field: String,
+    /// What is wrong with its value.
+    pub message: String,
+}
+
+impl ParamError {
+    /// An error for `field` with the explanation `message`.
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { field: field.into(), message: message.into() }
+    }
+
+    /// The same error with `prefix.` put in front of its field.
+    pub fn within(self, prefix: &str) -> Self {
+        Self { field: format!("{prefix}.{}", self.field), message: self.message }
+    }
+}
+
+/// An observation a policy cannot act on.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ObservationError {
+    /// Shorter than the part of the observation the policy reads.
+    #[error("the observation has {got} values, but the policy reads {need}")]
+    Length {
+        /// The observation's length.
+        got: usize,
+        /// The number of leading values the policy reads.
+        need: usize,
+    },
+    /// A value the policy reads is NaN or infinite.
+    #[error("observation value {index} is {value}; observations must be finite")]
+    NonFinite {
+        /// The value's position.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// A policy or learner that does not fit an environment (other actions, parameter dimensions or
+/// observations).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("the {env} environment does not fit the policy: {message}")]
+pub struct EnvMismatch {
+    /// The environment's name.
+    pub env: &'static str,
+    /// What differs.
+    pub message: String,
+}
+
+/// Why training stopped with an error. A learner that returns one has kept its learned state
+/// (weights, step sizes, schedule) as it was before the failing update.
+#[derive(Debug, Error)]
+pub enum LearnError {
+    /// A hyper-parameter or the budget is invalid.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The environment does not fit the learner.
+    #[error(transparent)]
+    Mismatch(#[from] EnvMismatch),
+    /// The environment refused a step.
+    #[error("environment error in training episode {episode}: {cause}")]
+    Env {
+        /// The 0-based index of the training episode in the run.
+        episode: u64,
+        /// The environment's error.
+        cause: EnvError,
+    },
+    /// An update could not be carried out (a non-finite TD error, gradient or solution, a failed
+    /// least-squares solve); the weights were left unchanged.
+    #[error("training episode {episode}: the {what} failed")]
+    Update {
+        /// The 0-based index of the training episode in the run.
+        episode: u64,
+        /// Which update, e.g. `Sarsa(λ) update`.
+        what: &'static str,
+        /// Which check failed.
+        #[source]
+        cause: Box<dyn std::error::Error + Send + Sync>,
+    },
+}
+
+/// Why a greedy evaluation could not be completed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum EvalError {
+    /// The environment does not fit the policy.
+    #[error(transparent)]
+    Mismatch(#[from] EnvMismatch),
+    /// The environment refused a step.
+    #[error("environment error in evaluation episode {episode}: {cause}")]
+    Env {
+        /// The 0-based evaluation episode.
+        episode: u64,
+        /// The environment's error.
+        cause: EnvError,
+    },
+    /// The environment produced an observation the policy cannot act on.
+    #[error("evaluation episode {episode}: {cause}")]
+    Observation {
+        /// The 0-based evaluation episode.
+        episode: u64,
+        /// What is wrong with the observation.
+        cause: ObservationError,
+    },
 }

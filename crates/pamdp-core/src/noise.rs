@@ -9,6 +9,7 @@
 
 use rand::RngExt;
 use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
 
 use crate::error::NoiseError;
 use crate::seed::{Rng, rng_from_seed};
@@ -26,7 +27,23 @@ pub trait Noise {
     fn end_step(&mut self) -> Result<(), NoiseError> {
         Ok(())
     }
+    /// Where a generator-backed stream stands, so that it can be continued elsewhere with
+    /// [`Noise::restore`] (`None` for sources that are not generators).
+    fn snapshot(&self) -> Option<NoiseState> {
+        None
+    }
+    /// Continues the stream from `state`; false (and nothing changed) for sources that are not
+    /// generators.
+    fn restore(&mut self, _state: &NoiseState) -> bool {
+        false
+    }
 }
+
+/// The complete state of a [`LiveNoise`] stream (xoshiro256++'s 256 bits), as saved agents record
+/// it so that a resumed training session draws exactly what an uninterrupted one would.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct NoiseState(Rng);
 
 /// Draws from a seeded [`Rng`] (xoshiro256++): the source of every live run.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +71,15 @@ impl Noise for LiveNoise {
 
     fn reseed(&mut self, seed: u64) {
         self.rng = rng_from_seed(seed);
+    }
+
+    fn snapshot(&self) -> Option<NoiseState> {
+        Some(NoiseState(self.rng.clone()))
+    }
+
+    fn restore(&mut self, state: &NoiseState) -> bool {
+        self.rng = state.0.clone();
+        true
     }
 }
 
@@ -171,6 +197,20 @@ mod tests {
         noise.unit_uniform();
         noise.reseed(1);
         assert_eq!(noise.unit_uniform(), first);
+    }
+
+    #[test]
+    fn a_restored_live_stream_continues_where_its_snapshot_was_taken() {
+        let mut noise = LiveNoise::new(5);
+        noise.unit_uniform();
+        let state = noise.snapshot().unwrap();
+        let json = serde_json::to_string(&state).unwrap();
+        let ahead = [noise.unit_uniform(), noise.std_normal()];
+        let mut other = LiveNoise::new(99);
+        assert!(other.restore(&serde_json::from_str(&json).unwrap()));
+        assert_eq!([other.unit_uniform(), other.std_normal()], ahead);
+        assert_eq!(ZeroNoise.snapshot(), None);
+        assert!(!ReplayNoise::default().restore(&state));
     }
 
     #[test]

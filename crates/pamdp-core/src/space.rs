@@ -261,7 +261,7 @@ mod tests {
         let space = space();
         assert_eq!(
             space.check(&ParamAction::new(2, [])).unwrap_err().to_string(),
-            "unknown action index 2: the action space has 2 actions (0..=1)"
+            "unknown action index 2: the action space has 2 actions (indices 0 to 1)"
         );
         assert_eq!(
             space.check(&ParamAction::new(1, [0.5])).unwrap_err().to_string(),

@@ -9,7 +9,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use pamdp_core::{Env, LiveNoise, ParamAction, UniformPolicy, rollout};
 use pamdp_domains::goal::{GoalEnv, GoalParams, GoalState};
 use pamdp_domains::platform::{HOP, PlatformEnv, PlatformParams, PlatformState, RUN};
-use pamdp_domains::{Domain, Variant, make_env};
+use pamdp_domains::{Domain, EnvSpec, Variant};
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -69,7 +69,7 @@ fn platform_step(c: &mut Criterion) {
 fn random_episode(c: &mut Criterion) {
     let mut group = c.benchmark_group("random-episode");
     for domain in Domain::ALL {
-        let mut env = make_env(domain, Variant::GymPort, 1);
+        let mut env = EnvSpec::new(domain, Variant::GymPort).live(1);
         let mut policy = UniformPolicy::new(env.action_space().clone(), 2);
         let mut action = ParamAction::default();
         group.bench_function(domain.as_str(), |b| {

@@ -7,8 +7,9 @@
 //! [`pamdp_core::Env`], take their randomness from a [`pamdp_core::Noise`], and can start from
 //! any complete raw state (`reset_to`).
 //!
-//! [`replay`] reads the golden trajectory format and replays recorded episodes through the
-//! domains; [`make_env`] builds an environment by name.
+//! [`EnvSpec`] is the one environment factory (domain, variant, step limit, noise source,
+//! start state); [`replay`] reads the golden trajectory format and replays recorded episodes
+//! through the domains.
 //!
 //! Domains know nothing about learning: they depend only on `pamdp-core` (and `libm`, whose
 //! portable `sin`/`cos`/`atan2` make results identical on every machine).
@@ -16,12 +17,12 @@
 pub mod goal;
 pub mod platform;
 mod recorder;
-mod registry;
 pub mod replay;
+mod spec;
 mod variant;
 mod vec2;
 
-pub use registry::make_env;
+pub use spec::{BoxedEnv, EnvSpec, NoiseSource, PLATFORM_MAX_STEPS};
 pub use variant::{Domain, UnknownName, Variant};
 pub use vec2::Vec2;
 

@@ -66,7 +66,7 @@ impl FromStr for Variant {
 }
 
 /// The benchmark domains.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Domain {
     /// Robot Soccer Goal (`domains.md` §1).

@@ -4,16 +4,18 @@
 use pamdp_core::{ActionError, Env, EnvError, NoiseError, ParamAction, ReplayNoise};
 use pamdp_domains::goal::{GoalEnv, GoalParams, GoalState};
 use pamdp_domains::platform::{PlatformEnv, PlatformParams, PlatformState};
-use pamdp_domains::{Domain, Variant, make_env};
-
-type BoxedEnv = Box<dyn Env + Send>;
+use pamdp_domains::{BoxedEnv, Domain, EnvSpec, Variant};
 
 /// Every domain and variant, each with a twin built from the same seed.
 fn envs() -> Vec<(String, BoxedEnv, BoxedEnv)> {
     let mut all = Vec::new();
     for domain in Domain::ALL {
         for variant in Variant::ALL {
-            all.push((format!("{domain} {variant}"), make_env(domain, variant, 3), make_env(domain, variant, 3)));
+            all.push((
+                format!("{domain} {variant}"),
+                EnvSpec::new(domain, variant).live(3),
+                EnvSpec::new(domain, variant).live(3),
+            ));
         }
     }
     all
@@ -36,7 +38,10 @@ fn malformed_actions_are_refused_without_effect() {
         let dim = env.action_space().params(0).unwrap().dim();
         let good = vec![5.0; dim];
         let cases: Vec<(ParamAction, &str)> = vec![
-            (ParamAction::new(3, good.clone()), "unknown action index 3: the action space has 3 actions (0..=2)"),
+            (
+                ParamAction::new(3, good.clone()),
+                "unknown action index 3: the action space has 3 actions (indices 0 to 2)",
+            ),
             (ParamAction::new(0, vec![5.0; dim + 1]), "takes"),
             (ParamAction::new(0, Vec::new()), "but 0 were given"),
             (ParamAction::new(0, vec![f64::NAN; dim]), "is NaN: parameters must be finite"),
@@ -59,7 +64,7 @@ fn malformed_actions_are_refused_without_effect() {
 
 #[test]
 fn action_errors_name_the_action() {
-    let mut env = make_env(Domain::Goal, Variant::GymPort, 0);
+    let mut env = EnvSpec::new(Domain::Goal, Variant::GymPort).live(0);
     env.reset(None);
     let err = env.step(&ParamAction::new(1, vec![0.0, 1.0])).unwrap_err();
     assert_eq!(

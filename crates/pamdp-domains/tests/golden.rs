@@ -1,59 +1,43 @@
-//! Golden replay: every bundled reference episode (`data/golden/*.jsonl`, copied from the
-//! shared golden set: both domains, both variants, recorded and zero noise) replays within
-//! 1e-6 on state, obs, reward and params, exactly on frames, terminal, truncated and outcome,
-//! and consumes exactly the recorded noise draws of every step.
+//! Golden replay: every bundled reference episode (`data/golden/*.jsonl`: both domains, both
+//! variants, recorded and zero noise) replays within 1e-6 on state, obs, reward and params,
+//! exactly on frames, terminal, truncated and outcome, and consumes exactly the recorded noise
+//! draws of every step.
 //!
 //! `PAMDP_GOLDEN_DIR` points the test at another directory holding `goal.jsonl` and
-//! `platform.jsonl` (e.g. a held-out set).
+//! `platform.jsonl` (e.g. a held-out set): then every line of those files must be an episode that
+//! replays, and there must be at least one.
 
 use std::path::PathBuf;
 
-use pamdp_domains::replay::{Tolerance, compare, parse_episode, replay};
+use pamdp_core::Tolerance;
+use pamdp_domains::Domain;
+use pamdp_domains::replay::{GoldenCheck, parse_episode};
 
-fn golden_file(name: &str) -> PathBuf {
-    let dir = std::env::var_os("PAMDP_GOLDEN_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/golden"));
-    dir.join(name)
-}
-
-fn replay_file(name: &str, expected_episodes: usize) {
-    let path = golden_file(name);
+fn replay_file(domain: Domain, bundled_episodes: usize) {
+    let external = std::env::var_os("PAMDP_GOLDEN_DIR").map(PathBuf::from);
+    let dir = external.clone().unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/golden"));
+    let path = dir.join(format!("{domain}.jsonl"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    let mut failures = Vec::new();
-    let mut episodes = 0;
+    let mut check = GoldenCheck::new(Tolerance::TRAJECTORIES);
+    let mut lines = 0;
     for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
         let golden = parse_episode(line, i + 1).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        episodes += 1;
-        let result = replay(&golden);
-        let problem = match (&result.error, compare(&result.episode, &golden, Tolerance::default())) {
-            (Some(err), _) => Some(err.to_string()),
-            (None, Err(mismatch)) => Some(mismatch.to_string()),
-            (None, Ok(())) => None,
-        };
-        if let Some(problem) = problem {
-            failures.push(format!(
-                "line {} ({} {} {} seed {:?}): {problem}",
-                i + 1,
-                golden.variant,
-                serde_json::to_string(&golden.noise_mode).unwrap(),
-                golden.policy.as_deref().unwrap_or("?"),
-                golden.seed
-            ));
-        }
+        assert_eq!(golden.domain, domain, "{}: line {} is not a {domain} episode", path.display(), i + 1);
+        check.check(i + 1, &golden);
+        lines += 1;
     }
-    if std::env::var_os("PAMDP_GOLDEN_DIR").is_none() {
-        assert_eq!(episodes, expected_episodes, "{name}: bundled episode count");
-    }
-    assert!(failures.is_empty(), "{name}: {}/{episodes} episodes mismatch:\n{}", failures.len(), failures.join("\n"));
+    let expected = if external.is_some() { lines } else { bundled_episodes };
+    assert_eq!(check.episodes(), expected, "{}: episodes checked", path.display());
+    let failures: Vec<&str> = check.failures().iter().map(|f| f.message.as_str()).collect();
+    assert!(check.passed(), "{}: {}/{} episodes fail:\n{}", path.display(), failures.len(), lines, failures.join("\n"));
 }
 
 #[test]
 fn goal_golden_episodes_replay_exactly() {
-    replay_file("goal.jsonl", 120);
+    replay_file(Domain::Goal, 120);
 }
 
 #[test]
 fn platform_golden_episodes_replay_exactly() {
-    replay_file("platform.jsonl", 120);
+    replay_file(Domain::Platform, 120);
 }

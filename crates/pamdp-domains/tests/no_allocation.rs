@@ -6,7 +6,7 @@
 //! between the two readings.
 
 use pamdp_core::{ParamAction, UniformPolicy, rollout};
-use pamdp_domains::{Domain, Variant, make_env};
+use pamdp_domains::{Domain, EnvSpec, Variant};
 
 #[global_allocator]
 static ALLOC: dhat::Alloc = dhat::Alloc;
@@ -15,7 +15,7 @@ fn main() {
     let _profiler = dhat::Profiler::builder().testing().build();
     for domain in Domain::ALL {
         for variant in Variant::ALL {
-            let mut env = make_env(domain, variant, 4);
+            let mut env = EnvSpec::new(domain, variant).live(4);
             let mut policy = UniformPolicy::new(env.action_space().clone(), 5);
             // The reused action buffer is sized once, for the largest parameter vector.
             let mut action = ParamAction::new(0, Vec::with_capacity(env.action_space().max_param_dim()));

@@ -3,7 +3,7 @@
 //! episode within the step limit.
 
 use pamdp_core::{ParamAction, UniformPolicy, rollout};
-use pamdp_domains::{Domain, Variant, make_env};
+use pamdp_domains::{Domain, EnvSpec, Variant};
 use proptest::prelude::*;
 
 fn finite() -> impl Strategy<Value = f64> {
@@ -33,7 +33,7 @@ proptest! {
         seed in any::<u64>(),
         plan in decisions(),
     ) {
-        let mut env = make_env(domain, variant, seed);
+        let mut env = EnvSpec::new(domain, variant).live(seed);
         env.reset(None);
         let mut action = ParamAction::default();
         for (index, p0, p1) in plan {
@@ -57,7 +57,7 @@ proptest! {
         (domain, variant) in domain_variant(),
         seed in any::<u64>(),
     ) {
-        let mut env = make_env(domain, variant, seed);
+        let mut env = EnvSpec::new(domain, variant).live(seed);
         let limit = env.max_episode_steps().unwrap();
         let mut policy = UniformPolicy::new(env.action_space().clone(), seed ^ 1);
         let mut action = ParamAction::default();

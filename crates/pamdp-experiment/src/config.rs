@@ -4,9 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
+use pamdp_agents::AgentPreset;
 use pamdp_domains::{Domain, Variant};
-use pamdp_linear::presets;
-use pamdp_linear::{Preset, apply_overrides};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ExperimentError;
@@ -22,6 +21,7 @@ use crate::error::ExperimentError;
 /// runs = 20
 /// episodes = 20000                 # optional: the preset's default
 /// seed = 1                         # the master seed
+/// checkpoint_every = 5000          # optional: save each run's session every N episodes
 ///
 /// [evaluation]                     # greedy evaluations (τ = 0, Σ = 0) on a separate env
 /// every = 2000                     # every N training episodes (0: only at the end)
@@ -57,6 +57,11 @@ pub struct ExperimentConfig {
     /// The master seed (default 0).
     #[serde(default)]
     pub seed: u64,
+    /// Save every run's complete session to `checkpoints/run-NNN.json` after every this many
+    /// training episodes, so that a run killed mid-way resumes from its last checkpoint (default
+    /// 0: no checkpoints, a killed run starts again; the paper's runs take seconds).
+    #[serde(default)]
+    pub checkpoint_every: u64,
     /// The greedy-evaluation schedule.
     #[serde(default)]
     pub evaluation: EvaluationConfig,
@@ -68,7 +73,8 @@ pub struct ExperimentConfig {
     pub overrides: toml::Table,
 }
 
-/// When and how long the greedy policy is evaluated (MP-DQN's protocol, `algorithms.md` §9.2).
+/// When and how long the greedy policy is evaluated (MP-DQN's protocol, `docs/algorithms.md`
+/// §9.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EvaluationConfig {
@@ -144,12 +150,15 @@ pub struct ResolvedConfig {
     pub episodes: u64,
     /// The master seed.
     pub seed: u64,
+    /// Checkpoint every N training episodes (0: never). Results do not depend on it.
+    #[serde(default)]
+    pub checkpoint_every: u64,
     /// The evaluation schedule.
     pub evaluation: EvaluationConfig,
     /// The summary settings.
     pub summary: SummaryConfig,
     /// The learner, complete.
-    pub preset: Preset,
+    pub preset: AgentPreset,
 }
 
 impl ResolvedConfig {
@@ -175,16 +184,17 @@ impl ExperimentConfig {
     /// Applies the overrides to the preset, fills the defaults and checks every value.
     pub fn resolve(self, path: &Path, cli: CliOverrides) -> Result<ResolvedConfig, ExperimentError> {
         let err = |message: String| config_error(path, message);
-        let base = presets::by_name(&self.preset).map_err(|e| err(format!("key `preset`: {e}")))?;
+        let base = AgentPreset::builtin(&self.preset).map_err(|e| err(format!("key `preset`: {e}")))?;
         let preset = merge_overrides(&base, &self.overrides).map_err(|m| err(format!("key `overrides.{m}")))?;
-        if let Some(domain) = self.domain.filter(|d| *d != preset.env.domain) {
+        let env = preset.env();
+        if let Some(domain) = self.domain.filter(|d| *d != env.domain) {
             return Err(err(format!(
                 "key `domain`: {domain} does not match preset `{}` ({})",
-                self.preset, preset.env.domain
+                self.preset, env.domain
             )));
         }
-        if let Some(variant) = self.variant.filter(|v| *v != preset.env.variant) {
-            return Err(err(format!("key `variant`: {variant} does not match the preset's {}", preset.env.variant)));
+        if let Some(variant) = self.variant.filter(|v| *v != env.variant) {
+            return Err(err(format!("key `variant`: {variant} does not match the preset's {}", env.variant)));
         }
         let runs = cli.runs.unwrap_or(self.runs);
         if runs == 0 {
@@ -196,15 +206,16 @@ impl ExperimentConfig {
         if self.summary.window == 0 {
             return Err(err("key `summary.window`: must be at least 1".into()));
         }
-        let episodes = cli.episodes.or(self.episodes).unwrap_or(preset.episodes);
+        let episodes = cli.episodes.or(self.episodes).unwrap_or(preset.episodes());
         preset.validate().map_err(|e| err(format!("preset `{}` after overrides: {e}", self.preset)))?;
-        preset.validate_episodes(episodes).map_err(|e| err(format!("key `episodes`: {}", e.message)))?;
+        preset.check_budget(episodes).map_err(|e| err(format!("key `episodes`: {}", e.message)))?;
         Ok(ResolvedConfig {
             label: self.label.unwrap_or_else(|| self.name.clone()),
             name: self.name,
             runs,
             episodes,
             seed: cli.seed.unwrap_or(self.seed),
+            checkpoint_every: self.checkpoint_every,
             evaluation: self.evaluation,
             summary: self.summary,
             preset,
@@ -218,15 +229,14 @@ fn config_error(path: &Path, message: String) -> ExperimentError {
 
 /// The preset with `overrides` merged into its fields; on error, the path of the offending key
 /// and the problem (`algorithm.sarsa.lamda`: unknown field …).
-fn merge_overrides(preset: &Preset, overrides: &toml::Table) -> Result<Preset, String> {
+fn merge_overrides(preset: &AgentPreset, overrides: &toml::Table) -> Result<AgentPreset, String> {
     let patch = serde_json::to_value(overrides).map_err(|e| format!("`: {e}"))?;
-    apply_overrides(preset, &patch).map_err(|e| format!("{}`: {}", e.key, e.message))
+    preset.with_overrides(&patch).map_err(|e| format!("{}`: {}", e.key, e.message))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use pamdp_linear::Algorithm;
 
     fn resolve(text: &str) -> Result<ResolvedConfig, ExperimentError> {
         ResolvedConfig::from_toml(text, Path::new("test.toml"), CliOverrides::default())
@@ -240,15 +250,15 @@ mod tests {
         assert_eq!((c.label.as_str(), c.runs, c.episodes, c.seed), ("x", 3, 20_000, 0));
         assert_eq!(c.evaluation, EvaluationConfig { every: 2000, episodes: 100 });
         assert_eq!(c.summary.window, 1000);
-        assert_eq!(c.preset, presets::by_name("goal-qpamdp1-orig").unwrap());
+        assert_eq!(c.preset, AgentPreset::builtin("goal-qpamdp1-orig").unwrap());
+        assert_eq!(c.checkpoint_every, 0);
     }
 
     #[test]
     fn overrides_change_only_the_named_fields() {
         let c = resolve(&format!("{BASE}[overrides]\nalgorithm.schedule.relearn_episodes = 25\n")).unwrap();
-        let Algorithm::Qpamdp(q) = c.preset.algorithm else { panic!() };
-        assert_eq!(q.schedule.relearn_episodes, 25);
-        assert_eq!(q.schedule.init_episodes, 2000);
+        let schedule = &c.preset.definition()["algorithm"]["schedule"];
+        assert_eq!((schedule["relearn_episodes"].as_u64(), schedule["init_episodes"].as_u64()), (Some(25), Some(2000)));
     }
 
     #[test]

@@ -3,29 +3,22 @@
 
 use std::path::PathBuf;
 
-use pamdp_linear::{LearnError, ParamError};
+use pamdp_agents::csv_table::CsvError;
+use pamdp_agents::files::FileError;
+use pamdp_agents::{AgentFileError, PresetError};
+use pamdp_core::{EvalError, LearnError, ParamError};
+
+use crate::plot::PlotError;
 
 /// Why an experiment command failed.
 #[derive(Debug, thiserror::Error)]
 pub enum ExperimentError {
     /// Reading or writing a file failed.
-    #[error("{path}: {cause}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The operating system's error.
-        cause: std::io::Error,
-    },
-    /// A CSV file is malformed (a bad field, a missing column, a row cut short).
-    #[error("{path}: line {line}: {message}")]
-    Csv {
-        /// The file.
-        path: PathBuf,
-        /// The 1-based line number (the header is line 1).
-        line: u64,
-        /// What is wrong.
-        message: String,
-    },
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A CSV file could not be read or is malformed.
+    #[error(transparent)]
+    Csv(#[from] CsvError),
     /// A config file is malformed or has a bad value.
     #[error("{path}: {message}")]
     Config {
@@ -51,33 +44,49 @@ pub enum ExperimentError {
         message: String,
     },
     /// A figure could not be drawn.
-    #[error("plotting {path}: {message}")]
+    #[error("plotting {path}: {cause}")]
     Plot {
         /// The figure file.
         path: PathBuf,
         /// What went wrong.
-        message: String,
+        cause: PlotError,
     },
     /// A run's parameters are invalid.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// A preset cannot be used.
+    #[error(transparent)]
+    Preset(#[from] PresetError),
+    /// An agent file or a run's checkpoint could not be written or read.
+    #[error(transparent)]
+    AgentFile(#[from] AgentFileError),
     /// The caller asked the experiment to stop ([`crate::Progress::cancelled`]); the runs
-    /// completed before are kept, and running the same experiment again resumes.
+    /// completed before are kept (and a run in progress keeps its last checkpoint), and running
+    /// the same experiment again resumes.
     #[error("interrupted: the completed runs are kept; run the same experiment again to resume")]
     Interrupted,
     /// A training run failed.
-    #[error("run {run}: {cause}")]
+    #[error("run {run}")]
     Learn {
         /// The run index.
         run: usize,
         /// The learner's error.
+        #[source]
         cause: LearnError,
+    },
+    /// A greedy evaluation failed.
+    #[error("run {run}: {cause}")]
+    Eval {
+        /// The run index.
+        run: usize,
+        /// The evaluation's error.
+        cause: EvalError,
     },
 }
 
 impl ExperimentError {
     /// An I/O error on `path`.
     pub fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
-        Self::Io { path: path.into(), cause }
+        Self::File(FileError::new(path, cause))
     }
 }

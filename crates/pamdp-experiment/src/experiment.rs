@@ -6,12 +6,13 @@
 //! DIR/runs/run-NNN.csv       one row per training episode
 //! DIR/eval/run-NNN.csv       the greedy evaluations of the run
 //! DIR/agents/run-NNN.json    the trained agent (with `save_agents`)
+//! DIR/checkpoints/run-NNN.json  a run in progress (with `checkpoint_every`), removed once done
 //! DIR/summary.csv            across-run mean ± s.e. of the cumulative and sliding-window means
 //! DIR/eval_summary.csv       across-run mean ± s.e. of the greedy evaluations
 //! ```
 //! Every file is written atomically, and a run counts as complete once its evaluation file
 //! exists (it is written after the episode file), so an interrupted experiment resumes by
-//! recomputing only the incomplete runs.
+//! recomputing only the incomplete runs — each from its last checkpoint, if it has one.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -21,7 +22,8 @@ use rayon::prelude::*;
 use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
 use crate::manifest::{MANIFEST, Manifest};
-use crate::records::{read_episodes, read_evals, run_file_name, write_episodes, write_evals};
+use pamdp_agents::records::{Metric, read_episodes, read_evals, run_file_name, write_episodes, write_evals};
+
 use crate::runner::run_one_until;
 use crate::shard::Shard;
 use crate::summary::{summarise, summarise_evals, write_eval_summary, write_summary};
@@ -44,6 +46,11 @@ pub fn evals_path(dir: &Path, run: usize) -> PathBuf {
 /// The saved agent of run `run` in `dir`.
 pub fn agent_path(dir: &Path, run: usize) -> PathBuf {
     dir.join("agents").join(format!("run-{run:03}.json"))
+}
+
+/// The checkpoint of run `run` in `dir`.
+pub fn checkpoint_path(dir: &Path, run: usize) -> PathBuf {
+    dir.join("checkpoints").join(format!("run-{run:03}.json"))
 }
 
 /// Whether run `run` is complete in `dir`.
@@ -149,13 +156,18 @@ pub fn run_experiment(
             if progress.cancelled() {
                 return Err(ExperimentError::Interrupted);
             }
-            let out = run_one_until(config, run, &|| progress.cancelled())?;
+            let checkpoint = (config.checkpoint_every > 0).then(|| checkpoint_path(dir, run));
+            let out = run_one_until(config, run, checkpoint.as_deref(), &|| progress.cancelled())?;
             if request.save_agents {
-                let path = agent_path(dir, run);
-                out.agent.save(&path).map_err(|e| ExperimentError::Mismatch { path, message: e.to_string() })?;
+                out.session.save(&agent_path(dir, run))?;
             }
             write_episodes(&episodes_path(dir, run), &out.episodes)?;
             write_evals(&evals_path(dir, run), &out.evals)?;
+            if let Some(path) = checkpoint
+                && path.is_file()
+            {
+                std::fs::remove_file(&path).map_err(|e| ExperimentError::io(path, e))?;
+            }
             progress.run_finished(run, out.episodes.len() as u64, out.seconds);
             Ok::<(), ExperimentError>(())
         })
@@ -195,9 +207,11 @@ fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, Expe
         std::fs::create_dir_all(&path).map_err(|e| ExperimentError::io(&path, e))?;
         remove_temporary_files(&path)?;
     }
-    let agents = dir.join("agents");
-    if agents.is_dir() {
-        remove_temporary_files(&agents)?;
+    for sub in ["agents", "checkpoints"] {
+        let path = dir.join(sub);
+        if path.is_dir() {
+            remove_temporary_files(&path)?;
+        }
     }
     Ok(earlier_seconds)
 }
@@ -224,7 +238,7 @@ fn has_entries(dir: &Path) -> Result<bool, ExperimentError> {
 
 /// Removes the results pamdp writes into `dir` (nothing else).
 fn clear(dir: &Path) -> Result<(), ExperimentError> {
-    for sub in ["runs", "eval", "agents"] {
+    for sub in ["runs", "eval", "agents", "checkpoints"] {
         let path = dir.join(sub);
         if path.is_dir() {
             std::fs::remove_dir_all(&path).map_err(|e| ExperimentError::io(path, e))?;
@@ -242,7 +256,7 @@ fn clear(dir: &Path) -> Result<(), ExperimentError> {
 /// Writes `summary.csv` and `eval_summary.csv` over the complete runs in `dir`, read back from
 /// their files (so the summary is the same however the runs were computed). Returns how many.
 pub fn summarise_dir(dir: &Path, config: &ResolvedConfig) -> Result<usize, ExperimentError> {
-    let metric = crate::records::Metric::for_domain(config.preset.env.domain);
+    let metric = Metric::for_domain(config.preset.env().domain);
     let complete: Vec<usize> = (0..config.runs).filter(|&run| is_complete(dir, run)).collect();
     let mut curves = Vec::with_capacity(complete.len());
     let mut evals = Vec::with_capacity(complete.len());
@@ -328,5 +342,5 @@ fn copy_run_file(from: &Path, to: &Path) -> Result<(), ExperimentError> {
         }
         return Ok(());
     }
-    crate::records::write_atomically(to, |w| w.write_all(&bytes))
+    Ok(pamdp_agents::files::write_atomically(to, |w| w.write_all(&bytes))?)
 }

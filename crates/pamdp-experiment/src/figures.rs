@@ -52,7 +52,7 @@ impl MethodCurves {
             return Err(ExperimentError::NoResults { path: dir.to_path_buf(), message: "no complete run".into() });
         }
         let evals = read_eval_summary(&dir.join(EVAL_SUMMARY))?;
-        Ok(Self { label: manifest.config.label, domain: manifest.config.preset.env.domain, summary, evals })
+        Ok(Self { label: manifest.config.label, domain: manifest.config.preset.env().domain, summary, evals })
     }
 
     /// The curve of `metric`.

@@ -2,17 +2,18 @@
 //!
 //! Experiment configs as data ([`config`]), independent seeded runs ([`runner`], [`seeds`]) run
 //! in parallel into resumable, shardable results directories ([`experiment`], [`shard`],
-//! [`manifest`]), the statistics of the paper's learning curves ([`records`], [`summary`]),
+//! [`manifest`], [`checkpoint`]), the statistics of the paper's learning curves ([`summary`]),
 //! figures ([`plot`], [`figures`]), and the paper's reproduction with its report
-//! ([`reproduce`], [`report`]).
+//! ([`reproduce`], [`report`]). Learners are reached only through `pamdp-agents`: a run is a
+//! [`pamdp_agents::Session`].
 
+pub mod checkpoint;
 pub mod config;
 mod error;
 pub mod experiment;
 pub mod figures;
 pub mod manifest;
 pub mod plot;
-pub mod records;
 pub mod report;
 pub mod reproduce;
 pub mod runner;

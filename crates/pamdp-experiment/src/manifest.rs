@@ -8,9 +8,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
-use crate::records::{Metric, write_atomically};
 use crate::seeds::RunSeeds;
 use crate::shard::Shard;
+use pamdp_agents::files::write_atomically;
+use pamdp_agents::records::Metric;
 
 /// The manifest's file name.
 pub const MANIFEST: &str = "manifest.json";
@@ -50,7 +51,7 @@ impl Manifest {
         Self {
             pamdp_version: env!("CARGO_PKG_VERSION").to_owned(),
             git_revision: option_env!("PAMDP_GIT_REVISION").map(str::to_owned),
-            metric: Metric::for_domain(config.preset.env.domain),
+            metric: Metric::for_domain(config.preset.env().domain),
             seeds: (0..config.runs).map(|i| RunSeeds::new(config.seed, i)).collect(),
             config: config.clone(),
             shard,
@@ -81,7 +82,7 @@ impl Manifest {
             path: dir.join(MANIFEST),
             message: format!("cannot serialise the manifest: {e}"),
         })?;
-        write_atomically(&dir.join(MANIFEST), |w| writeln!(w, "{text}"))
+        Ok(write_atomically(&dir.join(MANIFEST), |w| writeln!(w, "{text}"))?)
     }
 
     /// Marks the manifest finished now.

@@ -10,11 +10,28 @@ use std::collections::BTreeMap;
 use std::fmt::Display;
 use std::path::{Path, PathBuf};
 
-use pamdp_render::font::{FONT_FAMILY, ensure_font_registered as register_bundled_font};
+use pamdp_font::{FONT_FAMILY, FontError, ensure_font_registered};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::ExperimentError;
+
+/// Why a figure could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The figure or a curve cannot be drawn (says which and why).
+    #[error("{0}")]
+    Input(String),
+    /// The plotters backend failed.
+    #[error("drawing failed: {0}")]
+    Backend(String),
+    /// The bundled font could not be registered.
+    #[error(transparent)]
+    Font(#[from] FontError),
+    /// The file could not be written.
+    #[error("cannot write the file: {0}")]
+    Write(#[from] std::io::Error),
+}
 
 /// One method's curve: x, mean, and the standard error (NaN where there is none).
 #[derive(Debug, Clone, PartialEq)]
@@ -102,21 +119,12 @@ const LEGEND_CORNERS: [SeriesLabelPosition; 4] = [
 /// are drawn at its edge. Errors about the input name the PNG file; a failed write names the file
 /// that could not be written.
 pub fn draw(figure: &Figure, curves: &[Curve], png: &Path, svg: &Path) -> Result<(), ExperimentError> {
-    ensure_font_registered(png)?;
-    let plan = Plan::new(figure, curves).map_err(|message| plot_error(png, message))?;
-    let svg_text = render_svg(&plan).map_err(|message| plot_error(svg, message))?;
-    render_png(&plan, png).map_err(|message| plot_error(png, message))?;
-    std::fs::write(svg, svg_text).map_err(|e| plot_error(svg, format!("cannot write the SVG: {e}")))
-}
-
-/// An `ExperimentError::Plot` for `path`.
-fn plot_error(path: &Path, message: impl Into<String>) -> ExperimentError {
-    ExperimentError::Plot { path: PathBuf::from(path), message: message.into() }
-}
-
-/// Registers the bundled font with plotters, once per process.
-fn ensure_font_registered(png: &Path) -> Result<(), ExperimentError> {
-    register_bundled_font().map_err(|e| plot_error(png, e.to_string()))
+    let at = |path: &Path, cause: PlotError| ExperimentError::Plot { path: PathBuf::from(path), cause };
+    ensure_font_registered().map_err(|e| at(png, e.into()))?;
+    let plan = Plan::new(figure, curves).map_err(|e| at(png, e))?;
+    let svg_text = render_svg(&plan).map_err(|e| at(svg, e))?;
+    render_png(&plan, png).map_err(|e| at(png, e))?;
+    std::fs::write(svg, svg_text).map_err(|e| at(svg, e.into()))
 }
 
 /// Everything needed to draw a figure, checked and in data coordinates.
@@ -161,10 +169,10 @@ impl Point {
 
 impl<'a> Plan<'a> {
     /// Checks the input and lays out every curve, or says what is wrong.
-    fn new(figure: &'a Figure, curves: &[Curve]) -> Result<Self, String> {
+    fn new(figure: &'a Figure, curves: &[Curve]) -> Result<Self, PlotError> {
         check_figure(figure)?;
         if curves.is_empty() {
-            return Err("no curves to draw".to_string());
+            return Err(PlotError::Input("no curves to draw".to_string()));
         }
         let points: Vec<Vec<Point>> = curves
             .iter()
@@ -172,7 +180,7 @@ impl<'a> Plan<'a> {
             .map(|(index, curve)| check_curve(index, curve).map(|()| finite_points(curve)))
             .collect::<Result<_, _>>()?;
         if points.iter().all(Vec::is_empty) {
-            return Err("every curve's values are non-finite: nothing to draw".to_string());
+            return Err(PlotError::Input("every curve's values are non-finite: nothing to draw".to_string()));
         }
         let x_range = fitted_x_range(&points);
         let y_range = figure.y_range.unwrap_or_else(|| fitted_y_range(&points));
@@ -187,33 +195,33 @@ impl<'a> Plan<'a> {
 }
 
 /// Checks the figure's fixed y range and error-bar spacing.
-fn check_figure(figure: &Figure) -> Result<(), String> {
+fn check_figure(figure: &Figure) -> Result<(), PlotError> {
     if let Some((low, high)) = figure.y_range
         && !(low.is_finite() && high.is_finite() && low < high)
     {
-        return Err(format!("the y range ({low}, {high}) must be finite and increasing"));
+        return Err(PlotError::Input(format!("the y range ({low}, {high}) must be finite and increasing")));
     }
     if let Some(every) = figure.error_bars_every
         && !(every.is_finite() && every > 0.0)
     {
-        return Err(format!("the error-bar spacing {every} must be finite and positive"));
+        return Err(PlotError::Input(format!("the error-bar spacing {every} must be finite and positive")));
     }
     Ok(())
 }
 
 /// Checks that a curve has points and that its x, mean and se have the same length.
-fn check_curve(index: usize, curve: &Curve) -> Result<(), String> {
+fn check_curve(index: usize, curve: &Curve) -> Result<(), PlotError> {
     let name = format!("curve {index} ({:?})", curve.label);
     if curve.x.is_empty() {
-        return Err(format!("{name} has no points"));
+        return Err(PlotError::Input(format!("{name} has no points")));
     }
     if curve.mean.len() != curve.x.len() || curve.se.len() != curve.x.len() {
-        return Err(format!(
+        return Err(PlotError::Input(format!(
             "{name} has {} x, {} mean and {} se values (they must be equally many)",
             curve.x.len(),
             curve.mean.len(),
             curve.se.len()
-        ));
+        )));
     }
     Ok(())
 }
@@ -325,26 +333,26 @@ fn error_bar_points(points: &[Point], every: f64) -> Vec<Point> {
 }
 
 /// Draws the plan into an SVG document and returns its text.
-fn render_svg(plan: &Plan) -> Result<String, String> {
+fn render_svg(plan: &Plan) -> Result<String, PlotError> {
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
         render(&root, plan)?;
-        root.present().map_err(|e| format!("cannot finish the SVG: {e}"))?;
+        root.present().map_err(|e| PlotError::Backend(format!("cannot finish the SVG: {e}")))?;
     }
     Ok(text)
 }
 
 /// Draws the plan into the PNG file `png`.
-fn render_png(plan: &Plan, png: &Path) -> Result<(), String> {
+fn render_png(plan: &Plan, png: &Path) -> Result<(), PlotError> {
     let root = BitMapBackend::new(png, SIZE).into_drawing_area();
     render(&root, plan)?;
-    root.present().map_err(|e| format!("cannot write the PNG: {e}"))
+    root.present().map_err(|e| PlotError::Backend(format!("cannot write the PNG: {e}")))
 }
 
 /// A drawing error as a message.
-fn describe(error: impl Display) -> String {
-    format!("drawing failed: {error}")
+fn describe(error: impl Display) -> PlotError {
+    PlotError::Backend(error.to_string())
 }
 
 /// A text style in the bundled font.
@@ -353,7 +361,7 @@ fn text_style(size: u32) -> TextStyle<'static> {
 }
 
 /// Draws the whole figure onto `root`: background, axes, bands, error bars, lines, legend.
-fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plan: &Plan) -> Result<(), String> {
+fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plan: &Plan) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(describe)?;
     let (x_low, x_high) = plan.x_range;
     let (y_low, y_high) = plan.y_range;
@@ -418,7 +426,7 @@ type Chart<'a, DB> =
     ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
 
 /// Draws a series' line (with markers when it has few points) and registers its legend entry.
-fn draw_line<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, series: &Series) -> Result<(), String> {
+fn draw_line<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, series: &Series) -> Result<(), PlotError> {
     let colour = series.colour;
     chart
         .draw_series(LineSeries::new(series.line.iter().copied(), colour.stroke_width(2)))
@@ -447,7 +455,7 @@ fn legend_corner<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     plan: &Plan,
     plot_size: (u32, u32),
-) -> Result<SeriesLabelPosition, String> {
+) -> Result<SeriesLabelPosition, PlotError> {
     let (width, height) = legend_size(root, plan)?;
     let box_width = width / f64::from(plot_size.0.max(1));
     let box_height = height / f64::from(plot_size.1.max(1));
@@ -464,7 +472,7 @@ fn legend_corner<DB: DrawingBackend>(
 }
 
 /// The estimated legend box size in pixels (as plotters lays it out: labels, sample lines, margins).
-fn legend_size<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plan: &Plan) -> Result<(f64, f64), String> {
+fn legend_size<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plan: &Plan) -> Result<(f64, f64), PlotError> {
     let style = text_style(LEGEND_SIZE);
     let mut widest = 0_u32;
     for series in &plan.series {
@@ -628,7 +636,7 @@ mod tests {
         let rising_plan = Plan::new(&figure, &[rising]).unwrap_or_else(|e| panic!("{e}"));
         let mut text = String::new();
         let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
-        assert!(ensure_font_registered(Path::new("x.png")).is_ok());
+        assert!(ensure_font_registered().is_ok());
         let corner = legend_corner(&root, &plan, (800, 450)).unwrap_or_else(|e| panic!("{e}"));
         assert!(matches!(corner, SeriesLabelPosition::UpperRight | SeriesLabelPosition::LowerLeft));
         let corner = legend_corner(&root, &rising_plan, (800, 450)).unwrap_or_else(|e| panic!("{e}"));

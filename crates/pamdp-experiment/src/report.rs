@@ -11,9 +11,9 @@ use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
 use crate::experiment::RunReport;
 use crate::figures::MethodCurves;
-use crate::records::write_atomically;
 use crate::reproduce::ReproduceRequest;
 use crate::summary::Stats;
+use pamdp_agents::files::write_atomically;
 
 /// One experiment of a reproduction, as the report needs it.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,7 +62,7 @@ impl Row {
             .ok_or_else(|| ExperimentError::NoResults { path: result.dir.clone(), message: "empty summary".into() })?;
         Ok(Self {
             label: result.config.label.clone(),
-            preset: result.config.preset.name.clone(),
+            preset: result.config.preset.name().to_owned(),
             runs: result.run.complete,
             episodes: last.episode + 1,
             cumulative: last.cumulative,
@@ -114,7 +114,7 @@ pub fn write_report(
         let of_domain: Vec<&Row> = rows
             .iter()
             .zip(results)
-            .filter(|(_, r)| r.config.preset.env.domain == domain)
+            .filter(|(_, r)| r.config.preset.env().domain == domain)
             .map(|(row, _)| row)
             .collect();
         domain_section(&mut md, domain, &of_domain);
@@ -210,7 +210,7 @@ fn discussion(md: &mut String, rows: &[Row], results: &[ExperimentResult]) {
         let _ = writeln!(
             md,
             "* {} {}: ours {} against the paper's ≈ {} ({points:+} points) — {}. The last {} episodes average {}{rising}.",
-            domain_name(result.config.preset.env.domain),
+            domain_name(result.config.preset.env().domain),
             row.label,
             percent(row.cumulative.mean),
             percent(paper),

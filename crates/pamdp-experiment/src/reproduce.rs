@@ -30,11 +30,7 @@ pub struct PaperExperiment {
 
 macro_rules! paper {
     ($file:literal, $published:expr) => {
-        PaperExperiment {
-            file: $file,
-            toml: include_str!(concat!("../../../configs/paper/", $file)),
-            published: $published,
-        }
+        PaperExperiment { file: $file, toml: include_str!(concat!("../configs/paper/", $file)), published: $published }
     };
 }
 
@@ -80,7 +76,7 @@ fn paper_config(p: &PaperExperiment, quick: bool) -> Result<ResolvedConfig, Expe
     let mut config = ResolvedConfig::from_toml(p.toml, &path, CliOverrides::default())?;
     if quick {
         config.runs = 2;
-        config.episodes = config.preset.algorithm.min_episodes() + 1000;
+        config.episodes = config.preset.min_episodes() + 1000;
         config.evaluation.every = 1000;
         config.evaluation.episodes = 20;
     }
@@ -100,7 +96,7 @@ pub fn reproduce(request: &ReproduceRequest, progress: &dyn Progress) -> Result<
     }
     for domain in Domain::ALL {
         let of_domain: Vec<&ExperimentResult> =
-            results.iter().filter(|r| r.config.preset.env.domain == domain).collect();
+            results.iter().filter(|r| r.config.preset.env().domain == domain).collect();
         let curves = load_curves(&of_domain)?;
         draw_domain_figures(domain, &curves, &request.out)?;
     }

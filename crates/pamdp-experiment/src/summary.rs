@@ -11,7 +11,9 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use crate::ExperimentError;
-use crate::records::{EvalRow, Fields, read_table, write_atomically, write_header, write_optional};
+use pamdp_agents::csv_table::{CsvError, Fields, read_table, write_header, write_optional};
+use pamdp_agents::files::write_atomically;
+use pamdp_agents::records::EvalRow;
 
 /// Mean, standard error (None when n < 2) and n of a sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -210,50 +212,55 @@ const EVAL_SUMMARY_HEADER: [&str; 6] =
 
 /// Writes `summary.csv` (atomically).
 pub fn write_summary(path: &Path, rows: &[SummaryRow]) -> Result<(), ExperimentError> {
-    write_atomically(path, |out| {
+    Ok(write_atomically(path, |out| {
         write_header(out, &SUMMARY_HEADER)?;
         rows.iter().try_for_each(|row| write_stats_row(out, row.episode, row.n, &[row.cumulative, row.window]))
-    })
+    })?)
 }
 
 /// Reads `summary.csv`: episodes must be numbered 0, 1, 2, ….
 pub fn read_summary(path: &Path) -> Result<Vec<SummaryRow>, ExperimentError> {
     let mut expected_episode = 0u64;
-    read_table(path, &SUMMARY_HEADER, |fields| {
+    Ok(read_table(path, &SUMMARY_HEADER, |fields| {
         let (episode, n) = (fields.number(0)?, parse_n(fields)?);
         if episode != expected_episode {
             return Err(fields.error(format!("column `episode`: expected episode {expected_episode}, found {episode}")));
         }
         expected_episode += 1;
-        Ok(SummaryRow { episode, n, cumulative: parse_stats(fields, n, 2)?, window: parse_stats(fields, n, 4)? })
-    })
+        Ok::<_, CsvError>(SummaryRow {
+            episode,
+            n,
+            cumulative: parse_stats(fields, n, 2)?,
+            window: parse_stats(fields, n, 4)?,
+        })
+    })?)
 }
 
 /// Writes `eval_summary.csv` (atomically).
 pub fn write_eval_summary(path: &Path, rows: &[EvalSummaryRow]) -> Result<(), ExperimentError> {
-    write_atomically(path, |out| {
+    Ok(write_atomically(path, |out| {
         write_header(out, &EVAL_SUMMARY_HEADER)?;
         rows.iter()
             .try_for_each(|row| write_stats_row(out, row.at_episode, row.n, &[row.mean_return, row.success_rate]))
-    })
+    })?)
 }
 
 /// Reads `eval_summary.csv`: `at_episode` must increase strictly from row to row.
 pub fn read_eval_summary(path: &Path) -> Result<Vec<EvalSummaryRow>, ExperimentError> {
     let mut previous: Option<u64> = None;
-    read_table(path, &EVAL_SUMMARY_HEADER, |fields| {
+    Ok(read_table(path, &EVAL_SUMMARY_HEADER, |fields| {
         let (at_episode, n) = (fields.number(0)?, parse_n(fields)?);
         if previous.is_some_and(|previous| at_episode <= previous) {
             return Err(fields.error(format!("column `at_episode`: {at_episode} does not follow the previous row's")));
         }
         previous = Some(at_episode);
-        Ok(EvalSummaryRow {
+        Ok::<_, CsvError>(EvalSummaryRow {
             at_episode,
             n,
             mean_return: parse_stats(fields, n, 2)?,
             success_rate: parse_stats(fields, n, 4)?,
         })
-    })
+    })?)
 }
 
 /// Writes `key,n` then `mean,se` for each of `stats` (an empty se when there is none).
@@ -267,7 +274,7 @@ fn write_stats_row(out: &mut dyn Write, key: u64, n: usize, stats: &[Stats]) -> 
 }
 
 /// Column 1, the sample size, which must be at least 1.
-fn parse_n(fields: &Fields<'_, 6>) -> Result<usize, ExperimentError> {
+fn parse_n(fields: &Fields<'_, 6>) -> Result<usize, CsvError> {
     let n = fields.number(1)?;
     if n == 0 {
         return Err(fields.error("column `n`: a row must summarise at least one run".to_owned()));
@@ -276,7 +283,7 @@ fn parse_n(fields: &Fields<'_, 6>) -> Result<usize, ExperimentError> {
 }
 
 /// The statistics in columns `column` (mean) and `column + 1` (se, empty exactly when n < 2).
-fn parse_stats(fields: &Fields<'_, 6>, n: usize, column: usize) -> Result<Stats, ExperimentError> {
+fn parse_stats(fields: &Fields<'_, 6>, n: usize, column: usize) -> Result<Stats, CsvError> {
     let mean = fields.number(column)?;
     let se = fields.optional_number(column + 1)?;
     match (se.is_some(), n >= 2) {

@@ -66,9 +66,10 @@ fn has_colour(image: &image::RgbImage, rgb: [u8; 3]) -> bool {
 
 fn assert_plot_error(result: Result<(), ExperimentError>, expected: &Path, what: &str) {
     match result {
-        Err(ExperimentError::Plot { path, message }) => {
-            assert_eq!(path, expected, "{what}: {message}");
-            println!("{what}: {}", ExperimentError::Plot { path, message });
+        Err(err @ ExperimentError::Plot { .. }) => {
+            let ExperimentError::Plot { path, cause } = &err else { unreachable!() };
+            assert_eq!(path, expected, "{what}: {cause}");
+            println!("{what}: {err}");
         }
         other => panic!("{what}: expected a Plot error naming {}, got {other:?}", expected.display()),
     }

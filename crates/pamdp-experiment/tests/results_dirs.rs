@@ -80,10 +80,10 @@ fn saved_agents_are_byte_identical_whatever_the_jobs_and_act_like_the_run() {
         let name = format!("agents/run-{run:03}.json");
         assert_eq!(std::fs::read(one.join(&name)).unwrap(), std::fs::read(two.join(&name)).unwrap(), "{name}");
     }
-    let saved = pamdp_linear::SavedAgent::load(&one.join("agents/run-001.json")).unwrap();
+    let saved = pamdp_agents::AgentFile::load(&one.join("agents/run-001.json")).unwrap();
     assert_eq!(saved.trained_episodes, 2150);
     let out = pamdp_experiment::runner::run_one(&config, 1).unwrap();
-    assert_eq!(saved, out.agent);
+    assert_eq!(saved, out.session.to_file().unwrap());
     // Asking for agents afterwards recomputes the runs that lack one.
     let plain = tmp.path().join("plain");
     run_experiment(&config, &plain, &request(2, Shard::ALL), &NoProgress).unwrap();
@@ -205,7 +205,55 @@ fn a_run_is_abandoned_mid_training_when_cancelled() {
         asked.set(asked.get() + 1);
         asked.get() > 100
     };
-    let err = pamdp_experiment::runner::run_one_until(&config(), 0, &cancel_at_100).unwrap_err();
+    let err = pamdp_experiment::runner::run_one_until(&config(), 0, None, &cancel_at_100).map(drop).unwrap_err();
     assert!(matches!(err, ExperimentError::Interrupted), "{err}");
     assert_eq!(asked.get(), 101, "asked after every episode, and training stopped at once");
+}
+
+/// Cancels once the runs together have had `after` training episodes.
+struct StopAtEpisode {
+    after: usize,
+    asked: std::sync::atomic::AtomicUsize,
+}
+
+impl pamdp_experiment::Progress for StopAtEpisode {
+    fn begin(&self, _: &str, _: usize, _: usize, _: u64) {}
+    fn run_finished(&self, _: usize, _: u64, _: f64) {}
+    fn end(&self) {}
+    fn cancelled(&self) -> bool {
+        self.asked.fetch_add(1, std::sync::atomic::Ordering::SeqCst) >= self.after
+    }
+}
+
+#[test]
+fn a_run_killed_mid_way_resumes_from_its_last_checkpoint_to_the_same_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plain = config();
+    let checkpointed = ResolvedConfig { checkpoint_every: 300, ..plain.clone() };
+    let with_agents = |jobs| RunRequest { save_agents: true, ..request(jobs, Shard::ALL) };
+    let whole = tmp.path().join("whole");
+    run_experiment(&plain, &whole, &with_agents(1), &NoProgress).unwrap();
+    let agents = |dir: &Path| -> Vec<Vec<u8>> {
+        (0..4).map(|run| std::fs::read(dir.join(format!("agents/run-{run:03}.json"))).unwrap()).collect()
+    };
+    // One run at a time; stopped at episode 1370 of run 0 (checkpoints at 300, 600, …, 1200), then
+    // again inside run 2 after resuming.
+    let killed = tmp.path().join("killed");
+    for after in [1370, 2150 + 2150 + 700] {
+        let stop = StopAtEpisode { after, asked: 0.into() };
+        let err = run_experiment(&checkpointed, &killed, &with_agents(1), &stop).unwrap_err();
+        assert!(matches!(err, ExperimentError::Interrupted), "{err}");
+        let checkpoints: Vec<_> = std::fs::read_dir(killed.join("checkpoints")).unwrap().collect();
+        assert_eq!(checkpoints.len(), 1, "the run in progress left its last checkpoint");
+    }
+    let text = std::fs::read_to_string(killed.join("checkpoints/run-002.json")).unwrap();
+    assert!(text.contains("\"run\":2") && text.contains("episode,phase,return"), "{}", &text[..200]);
+    run_experiment(&checkpointed, &killed, &with_agents(2), &NoProgress).unwrap();
+    assert_eq!(results(&killed), results(&whole), "the same files as an uninterrupted run");
+    assert_eq!(agents(&killed), agents(&whole), "the same agents as an uninterrupted run");
+    assert_eq!(
+        std::fs::read_dir(killed.join("checkpoints")).unwrap().count(),
+        0,
+        "finished runs drop their checkpoints"
+    );
 }

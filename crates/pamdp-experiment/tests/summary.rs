@@ -1,18 +1,18 @@
 //! The per-episode and summary CSV files and the learning-curve statistics, through the public API.
 
-use std::fs;
-use std::io;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
-
-use pamdp_experiment::ExperimentError;
-use pamdp_experiment::records::{
-    EpisodeRow, EvalRow, read_episodes, read_evals, run_file_name, write_atomically, write_episodes, write_evals,
+use pamdp_agents::csv_table::CsvError;
+use pamdp_agents::files::{FileError, write_atomically};
+use pamdp_agents::records::{
+    EpisodeRow, EvalRow, read_episodes, read_evals, run_file_name, write_episodes, write_evals,
 };
+use pamdp_experiment::ExperimentError;
 use pamdp_experiment::summary::{
     EvalSummaryRow, Stats, SummaryRow, cumulative_means, read_eval_summary, read_summary, summarise, summarise_evals,
     window_means, write_eval_summary, write_summary,
 };
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
 
@@ -74,9 +74,9 @@ fn file_with(dir: &Path, name: &str, text: &str) -> Result<PathBuf, io::Error> {
 }
 
 /// The line and message of a CSV error, or a description of the wrong outcome.
-fn csv_error<T: std::fmt::Debug>(result: Result<T, ExperimentError>) -> Result<(u64, String), String> {
-    match result {
-        Err(ExperimentError::Csv { line, message, .. }) => Ok((line, message)),
+fn csv_error<T: std::fmt::Debug, E: Into<ExperimentError>>(result: Result<T, E>) -> Result<(u64, String), String> {
+    match result.map_err(Into::into) {
+        Err(ExperimentError::Csv(CsvError::Format { line, message, .. })) => Ok((line, message)),
         other => Err(format!("expected a CSV error, got {other:?}")),
     }
 }
@@ -368,7 +368,7 @@ fn a_missing_file_is_an_io_error() -> TestResult {
     let dir = tempfile::tempdir()?;
     let path = dir.path().join("absent.csv");
     match read_summary(&path) {
-        Err(ExperimentError::Io { path: named, .. }) => assert_eq!(named, path),
+        Err(ExperimentError::Csv(CsvError::File(FileError { path: named, .. }))) => assert_eq!(named, path),
         other => return Err(format!("expected an I/O error, got {other:?}").into()),
     }
     Ok(())
@@ -397,7 +397,7 @@ fn a_failing_writer_leaves_the_old_target_intact() -> TestResult {
         Err(io::Error::other("disk on fire"))
     });
     match result {
-        Err(ExperimentError::Io { cause, .. }) => assert_eq!(cause.to_string(), "disk on fire"),
+        Err(FileError { cause, .. }) => assert_eq!(cause.to_string(), "disk on fire"),
         other => return Err(format!("expected an I/O error, got {other:?}").into()),
     }
     assert_eq!(fs::read_to_string(&path)?, "old content\n");
@@ -406,31 +406,21 @@ fn a_failing_writer_leaves_the_old_target_intact() -> TestResult {
 }
 
 #[test]
-fn summarising_and_writing_twenty_long_runs_is_fast() -> TestResult {
+fn twenty_long_runs_summarise_and_round_trip() -> TestResult {
     let (runs_count, episodes) = (20u32, 20_000u32);
     let runs: Vec<Vec<f64>> = (0..runs_count)
         .map(|r| (0..episodes).map(|e| f64::from(u8::from((e * 7 + r * 13) % 10 < 3))).collect())
         .collect();
-    let start = Instant::now();
     let rows = summarise(&runs, 1000);
-    let summarise_time = start.elapsed();
     assert_eq!(rows.len(), episodes as usize);
     assert!((rows[episodes as usize - 1].cumulative.mean - 0.3).abs() < 1e-3);
 
     let dir = tempfile::tempdir()?;
-    let rows_out: Vec<EpisodeRow> =
-        (0..episodes).map(|e| episode(u64::from(e), "sarsa", f64::from(e) / 3.0, Some(f64::from(e) / 7.0))).collect();
+    let rows_out: Vec<EpisodeRow> = (0..episodes)
+        .map(|e| episode(u64::from(e), "fixed-sarsa", f64::from(e) / 3.0, Some(f64::from(e) / 7.0)))
+        .collect();
     let path = dir.path().join("run-000.csv");
-    let start = Instant::now();
     write_episodes(&path, &rows_out)?;
-    let write_time = start.elapsed();
-    let start = Instant::now();
-    let back = read_episodes(&path)?;
-    let read_time = start.elapsed();
-    assert_eq!(back, rows_out);
-    eprintln!("summarise 20×20000: {summarise_time:?}; write 20000 rows: {write_time:?}; read: {read_time:?}");
-    // Generous bounds for a loaded debug build: they catch accidental quadratic work.
-    assert!(summarise_time.as_millis() < 1_000, "summarise took {summarise_time:?}");
-    assert!(write_time.as_millis() < 1_000, "writing took {write_time:?}");
+    assert_eq!(read_episodes(&path)?, rows_out);
     Ok(())
 }

@@ -1,4 +1,6 @@
-//! The training-episode budget and how an algorithm's schedule stops at it (`algorithms.md` §2).
+//! How a run meets its episode budget (`docs/algorithms.md` §2.4): the one place that decides,
+//! before every training episode, whether the run goes on, ends, or (under MPDQN's rule) cuts the
+//! Sarsa phase in progress short. The algorithms' schedules know nothing of budgets.
 
 use serde::{Deserialize, Serialize};
 
@@ -6,82 +8,48 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BudgetRule {
-    /// Exactly the budget: every phase is cut off when the budget is used up. An eNAC batch
-    /// cut short still counts its rollouts as training episodes but updates nothing (the run
-    /// ends there). The default: learning curves of equal length.
+    /// Exactly the budget: the run ends when it has had the budget's episodes, wherever the
+    /// schedule stands. An eNAC batch left incomplete has updated nothing. The default: learning
+    /// curves of equal length.
     #[default]
     Exact,
-    /// MPDQN's loop (§2 notes): a Sarsa phase ends early once the count *exceeds* the budget,
-    /// and the run stops after the first eNAC update at which it exceeds it, so a run
-    /// overshoots by up to N_roll + 1 episodes (a 20 000 budget gives 20 050).
+    /// MPDQN's loop: once the count *exceeds* the budget, a Sarsa phase in progress ends, and the
+    /// run ends after the next eNAC update, so a run overshoots by up to N_roll + 1 episodes (a
+    /// 20 000 budget gives 20 050).
     Overshoot,
 }
 
-/// The budget and the number of training episodes run so far.
+/// Where a schedule stands, as far as the budget rule needs to know.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Budget {
-    episodes: u64,
-    used: u64,
-    rule: BudgetRule,
-    stopped: bool,
+pub(crate) struct Position {
+    /// The next episode would be a Sarsa(λ) learning episode.
+    pub in_sarsa_phase: bool,
+    /// The last episode completed an eNAC update.
+    pub just_updated: bool,
 }
 
-impl Budget {
-    /// A fresh budget of `episodes` training episodes.
-    pub fn new(episodes: u64, rule: BudgetRule) -> Self {
-        Self { episodes, used: 0, rule, stopped: false }
-    }
+/// What the run does before its next training episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Decision {
+    /// Play the next episode of the schedule.
+    Continue,
+    /// End the Sarsa phase in progress, then play the next episode (MPDQN's rule).
+    EndSarsaPhase,
+    /// The run has met its budget.
+    Stop,
+}
 
-    /// The budget.
-    pub fn episodes(&self) -> u64 {
-        self.episodes
-    }
-
-    /// The training episodes run so far.
-    pub fn used(&self) -> u64 {
-        self.used
-    }
-
-    /// The rule.
-    pub fn rule(&self) -> BudgetRule {
-        self.rule
-    }
-
-    pub(crate) fn count_one(&mut self) {
-        self.used += 1;
-    }
-
-    /// Ends the budget now, whatever is left: no further episode starts, and a batch cut
-    /// short updates nothing (the caller asked training to stop).
-    pub fn stop(&mut self) {
-        self.stopped = true;
-    }
-
-    /// Whether [`Budget::stop`] ended it.
-    pub fn stopped(&self) -> bool {
-        self.stopped
-    }
-
-    /// Whether another episode may start (always, under `Overshoot`, until stopped).
-    pub fn may_start(&self) -> bool {
-        if self.stopped {
-            return false;
-        }
-        match self.rule {
-            BudgetRule::Exact => self.used < self.episodes,
-            BudgetRule::Overshoot => true,
-        }
-    }
-
-    /// Whether the budget is used up: `used ≥ budget` (`Exact`) or `used > budget`
-    /// (`Overshoot`), or stopped.
-    pub fn exhausted(&self) -> bool {
-        if self.stopped {
-            return true;
-        }
-        match self.rule {
-            BudgetRule::Exact => self.used >= self.episodes,
-            BudgetRule::Overshoot => self.used > self.episodes,
+impl BudgetRule {
+    /// The decision before the next episode, after `used` training episodes of a run with
+    /// budget `budget`.
+    pub(crate) fn decide(self, used: u64, budget: u64, position: Position) -> Decision {
+        match self {
+            BudgetRule::Exact if used >= budget => Decision::Stop,
+            BudgetRule::Exact => Decision::Continue,
+            BudgetRule::Overshoot if used <= budget => Decision::Continue,
+            BudgetRule::Overshoot if position.just_updated => Decision::Stop,
+            BudgetRule::Overshoot if position.in_sarsa_phase => Decision::EndSarsaPhase,
+            BudgetRule::Overshoot => Decision::Continue,
         }
     }
 }
@@ -90,29 +58,25 @@ impl Budget {
 mod tests {
     use super::*;
 
+    const SARSA: Position = Position { in_sarsa_phase: true, just_updated: false };
+    const ROLLOUT: Position = Position { in_sarsa_phase: false, just_updated: false };
+    const UPDATED: Position = Position { in_sarsa_phase: false, just_updated: true };
+
     #[test]
-    fn exact_stops_at_the_budget_and_overshoot_after_it() {
-        let mut exact = Budget::new(2, BudgetRule::Exact);
-        let mut over = Budget::new(2, BudgetRule::Overshoot);
-        for _ in 0..2 {
-            assert!(exact.may_start() && !exact.exhausted());
-            exact.count_one();
-            over.count_one();
+    fn exact_stops_at_the_budget_wherever_the_schedule_stands() {
+        for position in [SARSA, ROLLOUT, UPDATED] {
+            assert_eq!(BudgetRule::Exact.decide(9, 10, position), Decision::Continue);
+            assert_eq!(BudgetRule::Exact.decide(10, 10, position), Decision::Stop);
         }
-        assert!(!exact.may_start() && exact.exhausted());
-        assert!(over.may_start() && !over.exhausted());
-        over.count_one();
-        assert!(over.exhausted());
     }
 
     #[test]
-    fn a_stopped_budget_starts_nothing_under_either_rule() {
-        for rule in [BudgetRule::Exact, BudgetRule::Overshoot] {
-            let mut budget = Budget::new(10, rule);
-            budget.count_one();
-            budget.stop();
-            assert!(budget.stopped() && !budget.may_start() && budget.exhausted(), "{rule:?}");
-            assert_eq!(budget.used(), 1);
+    fn overshoot_ends_sarsa_phases_and_stops_after_an_update_past_the_budget() {
+        for position in [SARSA, ROLLOUT, UPDATED] {
+            assert_eq!(BudgetRule::Overshoot.decide(10, 10, position), Decision::Continue);
         }
+        assert_eq!(BudgetRule::Overshoot.decide(11, 10, SARSA), Decision::EndSarsaPhase);
+        assert_eq!(BudgetRule::Overshoot.decide(11, 10, ROLLOUT), Decision::Continue);
+        assert_eq!(BudgetRule::Overshoot.decide(11, 10, UPDATED), Decision::Stop);
     }
 }

@@ -1,5 +1,6 @@
 //! The P-UPDATE: episodic Natural Actor-Critic (eNAC) in its regression form, as the reference
-//! code bases implement it (algorithms.md §5 and §7; learner-goldens.md §3.5 and Correction C6).
+//! code bases implement it (`docs/algorithms.md` §5 and §7): the rollouts that make a batch
+//! ([`EnacUpdate`]), the regression ([`EnacBatch`]) and the step ([`apply_step`]).
 //!
 //! After N rollouts with the discrete policy frozen, each rollout i gives its summed log-gradient
 //! `g_i = Σ_t ∇_θ log π_θ(x_t|s_t)`, its start-state features φ0(s0_i) and its undiscounted return
@@ -7,17 +8,18 @@
 //! pseudo-inverse, `[w; v] = pinv(Ψ)·R` (the minimum-norm least-squares solution, no ridge); `w`
 //! is the natural-gradient estimate and `θ ← θ + β·w` (w normalised first where asked).
 //!
-//! Ψ is structurally rank-deficient in both domains (C6), so the pseudo-inverse's cut-off matters:
-//! singular values `σ ≤ rcond·σ_max` count as zero, numpy `pinv`'s rule with rcond = 10⁻¹⁵
-//! ([`NUMPY_RCOND`]).
+//! Ψ is structurally rank-deficient in both domains (§5.3), so the pseudo-inverse's cut-off
+//! matters; the solver is [`crate::lstsq`].
 
-use nalgebra::{DMatrix, DVector, SVD};
+use pamdp_core::seed::Rng;
+use pamdp_core::{Env, ParamError};
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParamError;
-
-/// numpy `pinv`'s default relative cut-off of the singular values.
-pub const NUMPY_RCOND: f64 = 1e-15;
+use crate::agent::LinearAgent;
+use crate::episode::{EpisodeError, Played};
+pub use crate::lstsq::NUMPY_RCOND;
+use crate::lstsq::{LstsqError, MinNormSolution, check_len, check_rcond, min_norm_lstsq_svd};
+use crate::temperature::Temperature;
 
 /// The eNAC hyper-parameters (§5 table).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -91,250 +93,6 @@ impl BaselineFeatures {
             }
         }
     }
-}
-
-/// Why a minimum-norm least-squares solve (an eNAC regression) failed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum EnacError {
-    /// An input has the wrong length.
-    #[error("{what} has length {got}, expected {expected}")]
-    Shape {
-        /// Which input.
-        what: &'static str,
-        /// The length it should have.
-        expected: usize,
-        /// The length it has.
-        got: usize,
-    },
-    /// The matrix has no rows or no columns (e.g. an eNAC batch without rollouts).
-    #[error("the least-squares matrix is empty ({rows} × {cols})")]
-    Empty {
-        /// Its rows.
-        rows: usize,
-        /// Its columns.
-        cols: usize,
-    },
-    /// An input or the solution holds NaN or ±∞.
-    #[error("non-finite value in {what} at index {index}")]
-    NonFinite {
-        /// `matrix`, `right-hand side` or `solution`.
-        what: &'static str,
-        /// The flat index of the first offending entry.
-        index: usize,
-    },
-    /// The relative cut-off is not finite or not in [0, 1).
-    #[error("rcond must be finite and in [0, 1), got {0}")]
-    InvalidRcond(f64),
-    /// The SVD iteration did not converge within its iteration bound.
-    #[error("the SVD of the {rows} × {cols} matrix did not converge")]
-    SvdFailed {
-        /// Its rows.
-        rows: usize,
-        /// Its columns.
-        cols: usize,
-    },
-}
-
-/// A minimum-norm least-squares solution together with the SVD facts behind it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MinNormSolution {
-    /// x = pinv(A)·b (length cols).
-    pub x: Vec<f64>,
-    /// The singular values of A, descending (length min(rows, cols)).
-    pub singular_values: Vec<f64>,
-    /// How many singular values lie above the cut-off `rcond·σ_max`.
-    pub rank: usize,
-}
-
-/// Minimum-norm least squares by SVD with relative cut-off: x = pinv(A)·b, A row-major rows×cols.
-///
-/// Singular values `σ ≤ rcond·σ_max` are treated as zero (numpy `pinv`). The SVD is nalgebra's,
-/// polished by one-sided Jacobi rotations until it is backward stable: nalgebra's alone misses
-/// numpy's `w` by up to 2·10⁻⁷ on a recorded Platform batch, the polished one by ≤ 10⁻⁹. Allocates
-/// (the SVD works on its own copy of A); it runs once per eNAC update, not per step.
-pub fn min_norm_lstsq(a: &[f64], rows: usize, cols: usize, b: &[f64], rcond: f64) -> Result<Vec<f64>, EnacError> {
-    min_norm_lstsq_svd(a, rows, cols, b, rcond).map(|solution| solution.x)
-}
-
-/// [`min_norm_lstsq`], also returning the singular values and the numerical rank.
-pub fn min_norm_lstsq_svd(
-    a: &[f64],
-    rows: usize,
-    cols: usize,
-    b: &[f64],
-    rcond: f64,
-) -> Result<MinNormSolution, EnacError> {
-    check_problem(a, rows, cols, b)?;
-    check_rcond(rcond)?;
-    let svd = ThinSvd::new(a, rows, cols, true)?;
-    let singular_values = svd.sorted_singular_values();
-    let cutoff = rcond * singular_values[0];
-    let x = svd.pseudo_inverse_times(b, cutoff);
-    check_finite("solution", &x)?;
-    Ok(MinNormSolution { x, rank: singular_values.iter().filter(|&&s| s > cutoff).count(), singular_values })
-}
-
-/// A thin SVD of A through its tall orientation M (A itself when rows ≥ cols, else Aᵀ; m × n
-/// with m ≥ n): `M·V = B` with V orthogonal (n × n) and the columns of B orthogonal, so that
-/// `M = U Σ Vᵀ` with `σ_j = ‖b_j‖` and `u_j = b_j/σ_j`.
-///
-/// V starts from nalgebra's SVD and is then polished by one-sided (Hestenes) Jacobi rotations
-/// until every pair of columns of B is orthogonal to working precision. The polish is needed:
-/// nalgebra's bidiagonal QR can leave a backward error far above machine precision (5·10⁻¹³·σ_max
-/// on the `enac_orig_platform` batch b, where `w` then differs from numpy's by 2·10⁻⁷), while the
-/// Jacobi rotations make the decomposition backward stable. If nalgebra's SVD does not converge,
-/// the rotations start from V = I.
-///
-/// M is scaled by 1/max|a_ij| first (no overflow or underflow in the squared norms). Columns of B
-/// with norm ≤ ε²·‖M‖_F are pure round-off: they are not rotated and count as σ = 0.
-struct ThinSvd {
-    /// Whether M = Aᵀ (A had fewer rows than columns).
-    transposed: bool,
-    /// m, the rows of M.
-    m: usize,
-    /// n, the columns of M (n ≤ m).
-    n: usize,
-    /// B = M·V, column-major m × n.
-    b: DMatrix<f64>,
-    /// V, column-major n × n.
-    v: DMatrix<f64>,
-    /// The scale s of M = A/s (or Aᵀ/s): max |a_ij|, or 1 for A = 0.
-    scale: f64,
-    /// Column norms up to this are treated as 0 (ε²·‖M‖_F).
-    negligible: f64,
-}
-
-/// The most Jacobi sweeps before the polish is declared failed (it converges in a few).
-const MAX_JACOBI_SWEEPS: usize = 60;
-
-impl ThinSvd {
-    /// The decomposition of the row-major `rows × cols` matrix `a`, the Jacobi rotations starting
-    /// from nalgebra's V when `warm_start`, else from V = I.
-    fn new(a: &[f64], rows: usize, cols: usize, warm_start: bool) -> Result<Self, EnacError> {
-        let transposed = rows < cols;
-        // A row-major slice is Aᵀ column-major.
-        let mut m =
-            if transposed { DMatrix::from_column_slice(cols, rows, a) } else { DMatrix::from_row_slice(rows, cols, a) };
-        let max = m.amax();
-        let scale = if max > 0.0 { max } else { 1.0 };
-        m.unscale_mut(scale);
-        let (m_rows, n) = m.shape();
-        let v = warm_start.then(|| nalgebra_v(&m)).flatten().unwrap_or_else(|| DMatrix::identity(n, n));
-        let negligible = f64::EPSILON * f64::EPSILON * m.norm();
-        let mut svd = Self { transposed, m: m_rows, n, b: &m * &v, v, scale, negligible };
-        if svd.polish() { Ok(svd) } else { Err(EnacError::SvdFailed { rows, cols }) }
-    }
-
-    /// Jacobi sweeps until a sweep rotates nothing; false if that takes too long.
-    fn polish(&mut self) -> bool {
-        let tolerance = self.m as f64 * f64::EPSILON;
-        for _ in 0..MAX_JACOBI_SWEEPS {
-            let mut rotated = false;
-            for p in 0..self.n {
-                for q in p + 1..self.n {
-                    rotated |= self.orthogonalise(p, q, tolerance);
-                }
-            }
-            if !rotated {
-                return true;
-            }
-        }
-        false
-    }
-
-    /// Rotates columns p < q of B (and of V) to make b_p ⟂ b_q, unless they already are within
-    /// `tolerance` (relative to ‖b_p‖‖b_q‖). Returns whether it rotated.
-    fn orthogonalise(&mut self, p: usize, q: usize, tolerance: f64) -> bool {
-        let (bp, bq) = (self.b.column(p), self.b.column(q));
-        let (alpha, beta, gamma) = (bp.norm_squared(), bq.norm_squared(), bp.dot(&bq));
-        let negligible = alpha.min(beta) <= self.negligible * self.negligible;
-        if negligible || gamma.abs() <= tolerance * (alpha.sqrt() * beta.sqrt()) {
-            return false;
-        }
-        let zeta = (beta - alpha) / (2.0 * gamma);
-        let t = zeta.signum() / (zeta.abs() + 1f64.hypot(zeta));
-        let c = 1.0 / 1f64.hypot(t);
-        let s = c * t;
-        rotate_columns(&mut self.b, p, q, c, s);
-        rotate_columns(&mut self.v, p, q, c, s);
-        true
-    }
-
-    /// σ_j = ‖b_j‖ of M (0 if negligible), in column order.
-    fn scaled_singular_value(&self, j: usize) -> f64 {
-        let sigma = self.b.column(j).norm();
-        if sigma > self.negligible { sigma } else { 0.0 }
-    }
-
-    /// All singular values, descending.
-    fn sorted_singular_values(&self) -> Vec<f64> {
-        let mut sigma: Vec<f64> = (0..self.n).map(|j| self.scale * self.scaled_singular_value(j)).collect();
-        sigma.sort_by(|x, y| y.total_cmp(x));
-        sigma
-    }
-
-    /// pinv(A)·rhs keeping the singular values `σ > cutoff`: with M = A/s,
-    /// `Σ_j v_j (b_j·rhs)/σ_j²/s` (or `b_j (v_j·rhs)` for M = Aᵀ/s), σ_j those of M.
-    fn pseudo_inverse_times(&self, rhs: &[f64], cutoff: f64) -> Vec<f64> {
-        let rhs = DVector::from_column_slice(rhs);
-        let (inner, outer) = if self.transposed { (&self.v, &self.b) } else { (&self.b, &self.v) };
-        let mut x = DVector::zeros(outer.nrows());
-        for j in 0..self.n {
-            let sigma = self.scaled_singular_value(j);
-            if self.scale * sigma > cutoff {
-                x.axpy(inner.column(j).dot(&rhs) / sigma / sigma, &outer.column(j), 1.0);
-            }
-        }
-        x.unscale_mut(self.scale);
-        x.as_slice().to_vec()
-    }
-}
-
-/// V of nalgebra's SVD of M (n × n), if it converges within LAPACK `dbdsqr`'s 6·n² iterations
-/// and is finite.
-fn nalgebra_v(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
-    let n = m.ncols();
-    let svd = SVD::try_new(m.clone(), false, true, 5.0 * f64::EPSILON, 6 * n * n + 100)?;
-    let v = svd.v_t?.transpose();
-    v.iter().all(|x| x.is_finite()).then_some(v)
-}
-
-/// Columns (p, q) ← (c·p − s·q, s·p + c·q).
-fn rotate_columns(matrix: &mut DMatrix<f64>, p: usize, q: usize, c: f64, s: f64) {
-    for i in 0..matrix.nrows() {
-        let (xp, xq) = (matrix[(i, p)], matrix[(i, q)]);
-        matrix[(i, p)] = c * xp - s * xq;
-        matrix[(i, q)] = s * xp + c * xq;
-    }
-}
-
-/// Shape and finiteness of A (row-major rows × cols) and b (rows).
-fn check_problem(a: &[f64], rows: usize, cols: usize, b: &[f64]) -> Result<(), EnacError> {
-    if rows == 0 || cols == 0 {
-        return Err(EnacError::Empty { rows, cols });
-    }
-    check_len("matrix", rows * cols, a.len())?;
-    check_len("right-hand side", rows, b.len())?;
-    check_finite("matrix", a)?;
-    check_finite("right-hand side", b)
-}
-
-/// A [`EnacError::Shape`] unless `got == expected`.
-fn check_len(what: &'static str, expected: usize, got: usize) -> Result<(), EnacError> {
-    if got == expected { Ok(()) } else { Err(EnacError::Shape { what, expected, got }) }
-}
-
-/// A [`EnacError::NonFinite`] at the first NaN or ±∞ of `values`.
-fn check_finite(what: &'static str, values: &[f64]) -> Result<(), EnacError> {
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(EnacError::NonFinite { what, index }),
-        None => Ok(()),
-    }
-}
-
-/// A [`EnacError::InvalidRcond`] unless rcond is finite and in [0, 1).
-fn check_rcond(rcond: f64) -> Result<(), EnacError> {
-    if (0.0..1.0).contains(&rcond) { Ok(()) } else { Err(EnacError::InvalidRcond(rcond)) }
 }
 
 /// One eNAC batch: rows Ψ_i = [g_iᵀ, φ0(s0_i)ᵀ] and returns R_i; buffers reused between updates.
@@ -422,8 +180,18 @@ impl EnacBatch {
         self.returns.push(ret);
     }
 
+    /// Adds a complete row `[g, φ0(s0)]` of Ψ (as [`EnacBatch::psi`] lists it) with its return.
+    ///
+    /// # Panics
+    /// If `row.len() != cols()`.
+    pub fn push_row(&mut self, row: &[f64], ret: f64) {
+        assert_eq!(row.len(), self.cols(), "eNAC row length");
+        self.psi.extend_from_slice(row);
+        self.returns.push(ret);
+    }
+
     /// `[w; v] = pinv(Ψ)·R` with its singular values and rank.
-    pub fn solve(&self, rcond: f64) -> Result<MinNormSolution, EnacError> {
+    pub fn solve(&self, rcond: f64) -> Result<MinNormSolution, LstsqError> {
         min_norm_lstsq_svd(&self.psi, self.len(), self.cols(), &self.returns, rcond)
     }
 
@@ -431,10 +199,189 @@ impl EnacBatch {
     ///
     /// The regression allocates its own workspace (see [`min_norm_lstsq`]); `w` must have
     /// length n_theta.
-    pub fn natural_gradient(&self, rcond: f64, w: &mut [f64]) -> Result<(), EnacError> {
+    pub fn natural_gradient(&self, rcond: f64, w: &mut [f64]) -> Result<(), LstsqError> {
         check_len("natural gradient output", self.n_theta, w.len())?;
         let solution = self.solve(rcond)?;
         w.copy_from_slice(&solution.x[..self.n_theta]);
+        Ok(())
+    }
+}
+
+/// Why a rollout or an eNAC update failed; the batch and θ were left as they were.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnacError {
+    /// A rollout's summed log-policy gradient has a NaN or infinite entry.
+    #[error("entry {index} of the rollout's log-policy gradient is not finite")]
+    NonFiniteLogGradient {
+        /// The first offending entry.
+        index: usize,
+    },
+    /// The regression failed.
+    #[error(transparent)]
+    Solve(#[from] LstsqError),
+    /// The natural gradient has a NaN or infinite entry.
+    #[error("entry {index} of the natural gradient is not finite")]
+    NonFiniteNaturalGradient {
+        /// The first offending entry.
+        index: usize,
+    },
+}
+
+/// Which log-gradient a rollout sums (§5, §7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Gradient {
+    /// θ only (Q-PAMDP's P-UPDATE): `g` has θ's length.
+    Theta,
+    /// ω and θ jointly (direct eNAC): `g = [ω-part (K·|φ|), θ-part]`.
+    Joint,
+}
+
+/// The batch of rollouts an eNAC update is computed from, as it is collected: ω frozen, one
+/// rollout after another at the temperatures of `temperature` (reset for every batch, cooled after
+/// each rollout), until `rollouts` rows are in. All buffers are allocated once.
+#[derive(Debug, Clone)]
+pub struct EnacUpdate {
+    params: EnacParams,
+    gradient: Gradient,
+    temperature: Temperature,
+    tau: f64,
+    batch: EnacBatch,
+    g: Vec<f64>,
+    s0: Vec<f64>,
+    w: Vec<f64>,
+}
+
+/// The rows of a batch collected so far and the temperature of the next rollout: what an update
+/// in progress carries over between training calls and in saved agents.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnacBatchState {
+    /// The softmax temperature of the next rollout.
+    pub tau: f64,
+    /// Ψ so far, row-major.
+    pub psi: Vec<f64>,
+    /// R so far.
+    pub returns: Vec<f64>,
+}
+
+impl EnacUpdate {
+    /// Buffers for a gradient of length `n` (θ's, or ω's and θ's), with `agent`'s observation
+    /// length for the start states; `params` must have been validated.
+    pub fn new(
+        params: EnacParams,
+        baseline: BaselineFeatures,
+        gradient: Gradient,
+        temperature: Temperature,
+        n: usize,
+        agent: &LinearAgent,
+    ) -> Self {
+        Self {
+            params,
+            gradient,
+            temperature,
+            tau: temperature.start,
+            batch: EnacBatch::new(n, baseline, params.rollouts),
+            g: vec![0.0; n],
+            s0: vec![0.0; agent.observation().len()],
+            w: vec![0.0; n],
+        }
+    }
+
+    /// One rollout with ω frozen and no learning at the current temperature: its summed
+    /// log-gradient, start state and undiscounted return become the batch's next row.
+    pub(crate) fn rollout(
+        &mut self,
+        agent: &mut LinearAgent,
+        env: &mut dyn Env,
+        rng: &mut Rng,
+    ) -> Result<Played, EpisodeError> {
+        let joint = self.gradient == Gradient::Joint;
+        self.g.fill(0.0);
+        agent.observe(env.reset(None));
+        self.s0.copy_from_slice(agent.observation());
+        let (mut ret, mut decisions, mut frames) = (0.0, 0u32, 0u64);
+        loop {
+            let a = agent.choose(self.tau, rng);
+            agent.sample_params(a, rng);
+            agent.add_grad_log(self.tau, joint, &mut self.g);
+            let step = env.step(agent.action())?;
+            ret += step.reward;
+            decisions += 1;
+            frames += u64::from(step.frames);
+            if step.done() {
+                break;
+            }
+            agent.observe(step.obs);
+        }
+        if let Some(index) = self.g.iter().position(|v| !v.is_finite()) {
+            return Err(EpisodeError::update("eNAC rollout")(Box::new(EnacError::NonFiniteLogGradient { index })));
+        }
+        self.batch.push(&self.g, &self.s0, ret);
+        self.tau *= self.temperature.cooling;
+        Ok(Played { ret, decisions, frames, success: env.outcome().is_some_and(|o| o.success) })
+    }
+
+    /// Whether the batch holds its `rollouts` rows, so the update can be computed.
+    pub fn is_full(&self) -> bool {
+        self.batch.is_full()
+    }
+
+    /// The rows collected so far.
+    pub fn len(&self) -> usize {
+        self.batch.len()
+    }
+
+    /// Whether no row has been collected.
+    pub fn is_empty(&self) -> bool {
+        self.batch.is_empty()
+    }
+
+    /// The natural gradient `w` of the full batch (the batch is kept until
+    /// [`EnacUpdate::start_batch`]).
+    pub fn natural_gradient(&mut self) -> Result<&[f64], EnacError> {
+        self.batch.natural_gradient(self.params.rcond, &mut self.w)?;
+        match self.w.iter().position(|v| !v.is_finite()) {
+            Some(index) => Err(EnacError::NonFiniteNaturalGradient { index }),
+            None => Ok(&self.w),
+        }
+    }
+
+    /// Forgets the rows and resets the temperature: the next rollout starts a new batch.
+    pub fn start_batch(&mut self) {
+        self.batch.clear();
+        self.tau = self.temperature.start;
+    }
+
+    /// The batch in progress.
+    pub fn state(&self) -> EnacBatchState {
+        EnacBatchState { tau: self.tau, psi: self.batch.psi().to_vec(), returns: self.batch.returns().to_vec() }
+    }
+
+    /// Continues the batch `state`; fails (naming the field) if its rows do not fit this batch.
+    pub fn restore(&mut self, state: &EnacBatchState) -> Result<(), ParamError> {
+        let cols = self.batch.cols();
+        let rows = state.returns.len();
+        if state.psi.len() != rows * cols || rows > self.params.rollouts {
+            return Err(ParamError::new(
+                "psi",
+                format!(
+                    "has {} values for {rows} rows; a batch holds at most {} rows of {cols}",
+                    state.psi.len(),
+                    self.params.rollouts
+                ),
+            ));
+        }
+        if let Some(i) = state.psi.iter().chain(&state.returns).position(|v| !v.is_finite()) {
+            return Err(ParamError::new("psi", format!("value {i} of the batch is not finite")));
+        }
+        if !(state.tau.is_finite() && state.tau >= 0.0) {
+            return Err(ParamError::new("tau", format!("must be finite and ≥ 0, got {}", state.tau)));
+        }
+        self.batch.clear();
+        for (row, &ret) in state.psi.chunks_exact(cols).zip(&state.returns) {
+            self.batch.push_row(row, ret);
+        }
+        self.tau = state.tau;
         Ok(())
     }
 }
@@ -464,120 +411,6 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    /// A = [[1, 1, 0, 2], [2, 2, 0, 1]]: columns 0 and 1 duplicate, column 2 zero, 2 rows < 4
-    /// columns. Row space = span{(1, 1, 0, 0), (0, 0, 0, 1)}.
-    const A: [f64; 8] = [1.0, 1.0, 0.0, 2.0, 2.0, 2.0, 0.0, 1.0];
-
-    #[test]
-    fn rank_deficient_system_gets_the_minimum_norm_solution() {
-        // x = (t, t, 0, u): t + t + 2u = 3, 2t + 2t + u = 3 → 2t + 2u = 3, 4t + u = 3
-        // → u = 1, t = 0.5, so x = (0.5, 0.5, 0, 1).
-        let solution = min_norm_lstsq_svd(&A, 2, 4, &[3.0, 3.0], NUMPY_RCOND).unwrap();
-        assert_relative_eq!(solution.x.as_slice(), [0.5, 0.5, 0.0, 1.0].as_slice(), epsilon = 1e-14);
-        assert_eq!(solution.rank, 2);
-        // No component in the null space, spanned by (1, −1, 0, 0) and (0, 0, 1, 0).
-        assert!((solution.x[0] - solution.x[1]).abs() < 1e-14);
-        assert!(solution.x[2].abs() < 1e-14);
-    }
-
-    #[test]
-    fn inconsistent_rank_deficient_system_gets_the_minimum_norm_least_squares_solution() {
-        // Three rows, one repeated with a different right-hand side: rows (1,1,0,2), (2,2,0,1),
-        // (1,1,0,2) with b = (1, 3, 5). Least squares on the row space x = (t, t, 0, u):
-        // residuals 2t + 2u − 1, 4t + u − 3, 2t + 2u − 5 → the repeated rows average to 3:
-        // 2t + 2u = 3 and 4t + u = 3 → t = 0.5, u = 1 again.
-        let a: Vec<f64> = A.iter().chain(&A[..4]).copied().collect();
-        let x = min_norm_lstsq(&a, 3, 4, &[1.0, 3.0, 5.0], NUMPY_RCOND).unwrap();
-        assert_relative_eq!(x.as_slice(), [0.5, 0.5, 0.0, 1.0].as_slice(), epsilon = 1e-14);
-    }
-
-    #[test]
-    fn minimum_norm_solution_matches_the_row_space_normal_equations() {
-        // Tall, rank 2 of 3 columns (column 2 = column 0 + column 1). The minimum-norm solution
-        // lies in the row space, spanned by r1 = (1, 0, 1) and r2 = (0, 1, 1): x = α r1 + β r2
-        // with A r1 = (2, 1, 3, 3), A r2 = (1, 2, 3, 0), so (α, β) solve the normal equations
-        // [[23, 13], [13, 14]] (α, β) = (10, 11).
-        let a = [1.0, 0.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0, -1.0, 1.0];
-        let b = [1.0, 2.0, 2.0, 0.0];
-        let x = min_norm_lstsq(&a, 4, 3, &b, NUMPY_RCOND).unwrap();
-        let (g11, g12, g22, h1, h2) = (23.0, 13.0, 14.0, 10.0, 11.0);
-        let det = g11 * g22 - g12 * g12;
-        let alpha = (h1 * g22 - g12 * h2) / det;
-        let beta = (g11 * h2 - g12 * h1) / det;
-        assert_relative_eq!(x.as_slice(), [alpha, beta, alpha + beta].as_slice(), epsilon = 1e-13);
-    }
-
-    #[test]
-    fn jacobi_from_the_identity_agrees_with_the_warm_start() {
-        // A wide, rank-deficient matrix (column 3 = column 0, row 2 = row 0 + row 1) and its
-        // transpose: the cold start (pure one-sided Jacobi) gives the same σ and pinv·b.
-        let a = [1.0, 2.0, -1.0, 1.0, 0.5, 3.0, 0.0, 2.0, 3.0, 1.5, 4.0, 2.0, 1.0, 4.0, 2.0];
-        for (rows, cols, data) in [(3, 5, a.to_vec()), (5, 3, transpose(&a, 3, 5))] {
-            let b: Vec<f64> = (0..rows).map(|i| i as f64 - 0.7).collect();
-            let warm = ThinSvd::new(&data, rows, cols, true).unwrap();
-            let cold = ThinSvd::new(&data, rows, cols, false).unwrap();
-            let (sw, sc) = (warm.sorted_singular_values(), cold.sorted_singular_values());
-            assert_relative_eq!(sw.as_slice(), sc.as_slice(), epsilon = 1e-14);
-            assert!(sw[1] > 1.0 && sw[2] < 1e-15, "rank 2: {sw:?}");
-            let cutoff = NUMPY_RCOND * sw[0];
-            let (xw, xc) = (warm.pseudo_inverse_times(&b, cutoff), cold.pseudo_inverse_times(&b, cutoff));
-            assert_relative_eq!(xw.as_slice(), xc.as_slice(), epsilon = 1e-13);
-        }
-    }
-
-    fn transpose(a: &[f64], rows: usize, cols: usize) -> Vec<f64> {
-        (0..cols).flat_map(|j| (0..rows).map(move |i| a[i * cols + j])).collect()
-    }
-
-    #[test]
-    fn zero_matrix_gives_zero() {
-        let x = min_norm_lstsq(&[0.0; 6], 2, 3, &[1.0, -1.0], NUMPY_RCOND).unwrap();
-        assert_eq!(x, vec![0.0; 3]);
-    }
-
-    #[test]
-    fn bad_inputs_are_errors() {
-        assert_eq!(min_norm_lstsq(&[], 0, 3, &[], 0.0), Err(EnacError::Empty { rows: 0, cols: 3 }));
-        assert_eq!(
-            min_norm_lstsq(&A, 2, 3, &[1.0, 2.0], 0.0),
-            Err(EnacError::Shape { what: "matrix", expected: 6, got: 8 })
-        );
-        assert_eq!(
-            min_norm_lstsq(&A, 2, 4, &[1.0], 0.0),
-            Err(EnacError::Shape { what: "right-hand side", expected: 2, got: 1 })
-        );
-        let mut nan = A;
-        nan[5] = f64::NAN;
-        assert_eq!(
-            min_norm_lstsq(&nan, 2, 4, &[1.0, 2.0], 0.0),
-            Err(EnacError::NonFinite { what: "matrix", index: 5 })
-        );
-        assert_eq!(
-            min_norm_lstsq(&A, 2, 4, &[1.0, f64::INFINITY], 0.0),
-            Err(EnacError::NonFinite { what: "right-hand side", index: 1 })
-        );
-        assert_eq!(min_norm_lstsq(&A, 2, 4, &[1.0, 2.0], -1e-15), Err(EnacError::InvalidRcond(-1e-15)));
-        assert_eq!(
-            min_norm_lstsq(&A, 2, 4, &[1.0, 2.0], f64::NAN).unwrap_err().to_string(),
-            "rcond must be finite and in [0, 1), got NaN"
-        );
-    }
-
-    #[test]
-    fn relative_cut_off_drops_tiny_singular_values() {
-        // diag(1, 1e-16): with rcond 1e-15 the second direction is dropped, with 0 it is kept.
-        let a = [1.0, 0.0, 0.0, 1e-16];
-        let kept = min_norm_lstsq_svd(&a, 2, 2, &[1.0, 1e-16], 0.0).unwrap();
-        assert_eq!((kept.rank, kept.x.clone()), (2, vec![1.0, 1.0]));
-        let dropped = min_norm_lstsq_svd(&a, 2, 2, &[1.0, 1e-16], NUMPY_RCOND).unwrap();
-        assert_eq!((dropped.rank, dropped.x), (1, vec![1.0, 0.0]));
-        // The cut-off is relative: scaling A by 1e-20 changes nothing but the scale of x.
-        let tiny = a.map(|v| v * 1e-20);
-        let scaled = min_norm_lstsq_svd(&tiny, 2, 2, &[1e-20, 1e-36], NUMPY_RCOND).unwrap();
-        assert_eq!(scaled.rank, 1);
-        assert_relative_eq!(scaled.x.as_slice(), [1.0, 0.0].as_slice(), max_relative = 1e-14);
-    }
-
     #[test]
     fn batch_rows_are_g_then_baseline() {
         let mut batch = EnacBatch::new(2, BaselineFeatures::GoalPlayerY, 2);
@@ -589,9 +422,9 @@ mod tests {
         batch.clear();
         assert!(batch.is_empty() && !batch.is_full());
         let mut w = [0.0; 2];
-        assert_eq!(batch.natural_gradient(NUMPY_RCOND, &mut w), Err(EnacError::Empty { rows: 0, cols: 5 }));
+        assert_eq!(batch.natural_gradient(NUMPY_RCOND, &mut w), Err(LstsqError::Empty { rows: 0, cols: 5 }));
         let mut wrong = [0.0; 3];
-        assert!(matches!(batch.natural_gradient(NUMPY_RCOND, &mut wrong), Err(EnacError::Shape { .. })));
+        assert!(matches!(batch.natural_gradient(NUMPY_RCOND, &mut wrong), Err(LstsqError::Shape { .. })));
     }
 
     #[test]

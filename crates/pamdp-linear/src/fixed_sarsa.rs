@@ -1,12 +1,16 @@
 //! The fixed-parameter Sarsa(λ) baseline: Q-LEARN alone, with θ held at θ0 for the whole
-//! budget (`algorithms.md` §8).
+//! budget (`docs/algorithms.md` §8).
 
+use pamdp_core::seed::Rng;
+use pamdp_core::{Env, ParamError};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
-use crate::episode::{Ctx, Phase, sarsa_phase};
-use crate::error::{LearnError, ParamError};
-use crate::sarsa_lambda::{SarsaLambda, SarsaParams};
+use crate::budget::{BudgetRule, Position};
+use crate::episode::{EpisodeError, Played};
+use crate::phase::Phase;
+use crate::q_learn::{QLearn, QLearnState};
+use crate::sarsa_lambda::SarsaParams;
 use crate::temperature::Temperature;
 
 /// The baseline's parameters.
@@ -27,19 +31,29 @@ impl FixedSarsaParams {
     }
 }
 
-/// The baseline's learner state.
+/// The baseline's learner state: Q-LEARN and the temperature of the next episode.
 #[derive(Debug, Clone)]
 pub struct FixedSarsa {
     params: FixedSarsaParams,
-    sarsa: SarsaLambda,
-    sarsa_episodes: u64,
+    q_learn: QLearn,
+    tau: f64,
+}
+
+/// What of fixed-parameter Sarsa outlives an episode, as saved agents record it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FixedSarsaState {
+    /// Q-LEARN's step size and episode count.
+    #[serde(flatten)]
+    pub q_learn: QLearnState,
+    /// The temperature of the next episode.
+    pub tau: f64,
 }
 
 impl FixedSarsa {
     /// A learner for `agent`; `params` must have been validated.
     pub fn new(params: FixedSarsaParams, agent: &LinearAgent) -> Self {
-        let sarsa = SarsaLambda::new(params.sarsa, agent.num_actions(), agent.basis.nu());
-        Self { params, sarsa, sarsa_episodes: 0 }
+        Self { params, q_learn: QLearn::new(params.sarsa, agent), tau: params.exploration.start }
     }
 
     /// The parameters.
@@ -47,11 +61,52 @@ impl FixedSarsa {
         &self.params
     }
 
-    /// Sarsa(λ) episodes until the budget in `ctx` is used up.
-    pub fn train(&mut self, agent: &mut LinearAgent, ctx: &mut Ctx<'_>) -> Result<(), LearnError> {
-        let n = ctx.budget.episodes().saturating_sub(ctx.budget.used());
-        let temperature = self.params.exploration;
-        sarsa_phase(agent, &mut self.sarsa, &mut self.sarsa_episodes, n, temperature, Phase::Sarsa, ctx)?;
+    /// The budget rule: exactly the budget (the baseline has no batches to complete).
+    pub(crate) fn budget_rule(&self) -> BudgetRule {
+        BudgetRule::Exact
+    }
+
+    /// Always inside its one Sarsa phase.
+    pub(crate) fn position(&self) -> Position {
+        Position { in_sarsa_phase: true, just_updated: false }
+    }
+
+    /// Plays one Sarsa(λ) episode.
+    pub(crate) fn play(
+        &mut self,
+        agent: &mut LinearAgent,
+        env: &mut dyn Env,
+        rng: &mut Rng,
+    ) -> Result<(Played, Phase), EpisodeError> {
+        Ok((self.q_learn.episode(agent, self.tau, env, rng)?, Phase::FixedSarsa))
+    }
+
+    /// Cools the temperature.
+    pub(crate) fn finish(&mut self) {
+        self.tau *= self.params.exploration.cooling;
+    }
+
+    /// Starts the temperature and step-size schedules again (a new run on the current weights).
+    pub(crate) fn restart(&mut self) {
+        self.q_learn.restart();
+        self.tau = self.params.exploration.start;
+    }
+
+    /// The state that outlives an episode.
+    pub fn state(&self) -> FixedSarsaState {
+        FixedSarsaState { q_learn: self.q_learn.state(), tau: self.tau }
+    }
+
+    /// Continues from `state`; fails, naming the field, if a value is out of range.
+    pub fn restore(&mut self, state: &FixedSarsaState) -> Result<(), ParamError> {
+        if !(state.tau.is_finite() && state.tau >= 0.0) {
+            return Err(ParamError::new("tau", format!("must be finite and ≥ 0, got {}", state.tau)));
+        }
+        if !(state.q_learn.alpha.is_finite() && state.q_learn.alpha > 0.0) {
+            return Err(ParamError::new("alpha", format!("must be finite and > 0, got {}", state.q_learn.alpha)));
+        }
+        self.q_learn.restore(state.q_learn);
+        self.tau = state.tau;
         Ok(())
     }
 }

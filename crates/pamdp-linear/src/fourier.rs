@@ -17,7 +17,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use crate::ParamError;
+use pamdp_core::ParamError;
 
 /// The largest number of features a [`FourierSpec`] may define.
 pub const MAX_FEATURES: usize = 1_000_000;

@@ -11,8 +11,8 @@ use pamdp_core::seed::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParamError;
 use crate::param_features::ParamFeatures;
+use pamdp_core::ParamError;
 
 /// How an action's constant v_a is used when sampling (§6.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

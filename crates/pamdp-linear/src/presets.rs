@@ -1,25 +1,24 @@
-//! The reference settings of every algorithm on both domains, as data (`algorithms.md` §10).
+//! The reference settings of every algorithm on both domains, as data (`docs/algorithms.md` §10).
 //!
 //! A [`Preset`] is a complete description of a learner: environment, features, policies and
 //! algorithm parameters. `*-orig` presets reproduce the paper author's code (ORIG) on the
 //! original simulators; `*-mpdqn` presets reproduce the later MP-DQN re-implementation on the
 //! gym ports. Every value below cites the spec section it comes from.
 
-use pamdp_domains::{Domain, Variant};
+use pamdp_core::ParamError;
+use pamdp_domains::{Domain, EnvSpec, Variant};
 use serde::{Deserialize, Serialize};
 
 use crate::budget::BudgetRule;
 use crate::direct_enac::DirectEnacParams;
 use crate::enac::{BaselineFeatures, EnacParams};
-use crate::environment::EnvSpec;
-use crate::error::ParamError;
 use crate::fixed_sarsa::FixedSarsaParams;
 use crate::fourier::FourierSpec;
 use crate::gaussian::GaussianSpec;
 use crate::param_features::{ParamFeatures, goal_policy, platform_policy};
 use crate::q_features;
 use crate::qpamdp::{QPamdpExploration, QPamdpParams, QPamdpSchedule};
-use crate::sarsa_lambda::{AlphaBound, SarsaParams, StepSize};
+use crate::sarsa_lambda::{AlphaBound, SarsaParams, StepSize, TruncationRule};
 use crate::softmax::SoftmaxRule;
 use crate::temperature::Temperature;
 
@@ -28,7 +27,8 @@ use crate::temperature::Temperature;
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Algorithm {
     /// Q-PAMDP(k) (§2): Sarsa(λ) and eNAC alternating on a fixed schedule.
-    Qpamdp(QPamdpParams),
+    #[serde(rename = "qpamdp")]
+    QPamdp(QPamdpParams),
     /// Direct eNAC policy search over (ω, θ) (§7).
     DirectEnac(DirectEnacParams),
     /// Sarsa(λ) with θ fixed at θ0 (§8).
@@ -39,7 +39,7 @@ impl Algorithm {
     /// The algorithm's serde tag, as preset files write it in `algorithm.kind`.
     pub fn kind(&self) -> &'static str {
         match self {
-            Algorithm::Qpamdp(_) => "qpamdp",
+            Algorithm::QPamdp(_) => "qpamdp",
             Algorithm::DirectEnac(_) => "direct-enac",
             Algorithm::FixedSarsa(_) => "fixed-sarsa",
         }
@@ -48,7 +48,7 @@ impl Algorithm {
     /// Checks every field once.
     pub fn validate(&self) -> Result<(), ParamError> {
         match self {
-            Algorithm::Qpamdp(p) => p.validate(),
+            Algorithm::QPamdp(p) => p.validate(),
             Algorithm::DirectEnac(p) => p.validate(),
             Algorithm::FixedSarsa(p) => p.validate(),
         }
@@ -57,7 +57,7 @@ impl Algorithm {
     /// The smallest episode budget in which the algorithm does what it is for (one eNAC update).
     pub fn min_episodes(&self) -> u64 {
         match self {
-            Algorithm::Qpamdp(p) => p.min_episodes(),
+            Algorithm::QPamdp(p) => p.min_episodes(),
             Algorithm::DirectEnac(p) => p.enac.rollouts as u64,
             Algorithm::FixedSarsa(_) => 1,
         }
@@ -89,12 +89,12 @@ pub struct Preset {
 impl Preset {
     /// Checks every field once, and that the parts fit together.
     pub fn validate(&self) -> Result<(), ParamError> {
-        self.env.validate()?;
+        self.env.validate().map_err(|e| e.within("env"))?;
         self.features.validate().map_err(|e| {
             let field = e.field.strip_prefix("fourier.").unwrap_or(&e.field).to_owned();
-            prefixed("features", ParamError { field, ..e })
+            ParamError { field, ..e }.within("features")
         })?;
-        self.policy.validate().map_err(|e| prefixed("policy", e))?;
+        self.policy.validate().map_err(|e| e.within("policy"))?;
         self.algorithm.validate()?;
         self.validate_episodes(self.episodes)
     }
@@ -116,25 +116,25 @@ impl Preset {
     }
 }
 
-fn prefixed(prefix: &str, e: ParamError) -> ParamError {
-    ParamError::new(format!("{prefix}.{}", e.field), e.message)
-}
-
 /// The names of the built-in presets, in the order `pamdp presets` lists them.
 pub const NAMES: [&str; 12] = [
     "goal-qpamdp1-orig",
     "goal-qpamdp-inf-orig",
-    "goal-enac-orig",
+    "goal-direct-enac-orig",
     "goal-fixed-sarsa-orig",
     "goal-qpamdp-mpdqn",
     "platform-qpamdp1-orig",
     "platform-qpamdp-inf-orig",
-    "platform-enac-orig",
+    "platform-direct-enac-orig",
     "platform-fixed-sarsa-orig",
     "platform-qpamdp-mpdqn",
     "platform-qpamdp1-orig-2015",
     "platform-qpamdp-inf-orig-2015",
 ];
+
+/// Earlier names of built-in presets, each with the name it now has. They keep working.
+pub const ALIASES: [(&str, &str); 2] =
+    [("goal-enac-orig", "goal-direct-enac-orig"), ("platform-enac-orig", "platform-direct-enac-orig")];
 
 /// A name that is not a built-in preset.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -146,8 +146,51 @@ pub fn all() -> Vec<Preset> {
     NAMES.iter().map(|name| by_name(name).expect("every listed preset exists")).collect()
 }
 
-/// The built-in preset `name`.
+/// The current name of the built-in preset called `name` (itself, or what an alias stands for).
+pub fn canonical_name(name: &str) -> Option<&'static str> {
+    NAMES
+        .iter()
+        .copied()
+        .find(|n| *n == name)
+        .or_else(|| ALIASES.iter().find(|(old, _)| *old == name).map(|(_, new)| *new))
+}
+
+/// The built-in preset of `algorithm` (`qpamdp`, `direct-enac`, `fixed-sarsa`) on `domain` in
+/// `variant`: the paper's settings on the original variants, MP-DQN's Q-PAMDP on the gym ports.
+/// `schedule` picks Q-PAMDP's `1` or `inf` (default: Q-PAMDP(1) on the original variants, the
+/// only one, MP-DQN's Q-PAMDP(∞)-like schedule, on the gym ports).
+pub fn preset_for(
+    algorithm: &str,
+    domain: Domain,
+    variant: Variant,
+    schedule: Option<&str>,
+) -> Result<&'static str, String> {
+    let stem = match (algorithm, variant, schedule) {
+        ("qpamdp", Variant::Original, None | Some("1")) => "qpamdp1-orig",
+        ("qpamdp", Variant::Original, Some("inf")) => "qpamdp-inf-orig",
+        ("qpamdp", Variant::GymPort, None | Some("inf")) => "qpamdp-mpdqn",
+        ("qpamdp", Variant::GymPort, Some("1")) => {
+            return Err(format!(
+                "there is no Q-PAMDP(1) preset for the gym port of {domain}: the original variant has the paper's \
+                 Q-PAMDP(1), or name a preset"
+            ));
+        }
+        ("qpamdp", _, Some(other)) => return Err(format!("Q-PAMDP's schedule is `1` or `inf`, not `{other}`")),
+        ("direct-enac" | "fixed-sarsa", Variant::GymPort, _) => {
+            return Err(format!("the {algorithm} presets are for the original variants, not the gym port of {domain}"));
+        }
+        ("direct-enac", Variant::Original, None) => "direct-enac-orig",
+        ("fixed-sarsa", Variant::Original, None) => "fixed-sarsa-orig",
+        (_, _, Some(_)) => return Err(format!("only Q-PAMDP has a choice of schedule, not {algorithm}")),
+        _ => return Err(format!("no built-in preset runs the algorithm `{algorithm}`")),
+    };
+    let name = format!("{domain}-{stem}");
+    NAMES.iter().copied().find(|n| *n == name).ok_or_else(|| format!("no built-in preset `{name}`"))
+}
+
+/// The built-in preset `name` (an earlier name in [`ALIASES`] gives the preset it stands for).
 pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
+    let name = canonical_name(name).ok_or_else(|| UnknownPreset(name.to_owned()))?;
     let preset = match name {
         "goal-qpamdp1-orig" => goal_orig(
             name,
@@ -159,7 +202,7 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             "Goal, Q-PAMDP(∞) as the paper's code: 2000 Sarsa episodes, then 1000 eNAC updates + 2000 Sarsa per cycle",
             goal_qpamdp_orig(QPamdpSchedule { init_episodes: 2000, updates_per_cycle: 1000, relearn_episodes: 2000 }),
         ),
-        "goal-enac-orig" => goal_orig(
+        "goal-direct-enac-orig" => goal_orig(
             name,
             "Goal, direct eNAC policy search over (ω, θ) with a softmax on the Fourier features (τ = 1)",
             Algorithm::DirectEnac(DirectEnacParams {
@@ -182,11 +225,11 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             description: "Goal, Q-PAMDP as MP-DQN's run_goal_qpamdp.py: 4000 Sarsa episodes, then 1000 greedy eNAC \
                           updates + 2000 Sarsa per cycle, on the gym port"
                 .into(),
-            env: EnvSpec { domain: Domain::Goal, variant: Variant::GymPort, max_steps: None },
+            env: EnvSpec::new(Domain::Goal, Variant::GymPort),
             features: q_features::goal_mpdqn(),
             policy: goal_policy(ParamFeatures::GoalKick5),
             softmax: SoftmaxRule::Mpdqn,
-            algorithm: Algorithm::Qpamdp(QPamdpParams {
+            algorithm: Algorithm::QPamdp(QPamdpParams {
                 sarsa: goal_sarsa(false),
                 enac: EnacParams::goal(),
                 baseline: BaselineFeatures::GoalPlayerY,
@@ -212,7 +255,7 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
              1000 Sarsa (τ reset to 1, ×0.995) per cycle",
             platform_qpamdp_orig(1000, 0.995, 180),
         ),
-        "platform-enac-orig" => platform_orig(
+        "platform-direct-enac-orig" => platform_orig(
             name,
             "Platform, direct eNAC policy search over (ω, θ) with a softmax on the Fourier features (τ = 0.01)",
             Algorithm::DirectEnac(DirectEnacParams {
@@ -236,11 +279,11 @@ pub fn by_name(name: &str) -> Result<Preset, UnknownPreset> {
             description: "Platform, Q-PAMDP as MP-DQN's run_platform_qpamdp.py: 2401 Fourier features, 10 000 Sarsa \
                           episodes, then 180 greedy eNAC updates + 1000 Sarsa per cycle, on the gym port (200-step cap)"
                 .into(),
-            env: EnvSpec { domain: Domain::Platform, variant: Variant::GymPort, max_steps: Some(200) },
+            env: EnvSpec::new(Domain::Platform, Variant::GymPort),
             features: q_features::platform_mpdqn(),
             policy: platform_policy(ParamFeatures::PlatformGym),
             softmax: SoftmaxRule::Mpdqn,
-            algorithm: Algorithm::Qpamdp(QPamdpParams {
+            algorithm: Algorithm::QPamdp(QPamdpParams {
                 sarsa: platform_sarsa(AlphaBound::Mpdqn),
                 enac: EnacParams::platform(),
                 baseline: BaselineFeatures::Constant,
@@ -277,7 +320,7 @@ fn goal_orig(name: &str, description: &str, algorithm: Algorithm) -> Preset {
     Preset {
         name: name.into(),
         description: description.into(),
-        env: EnvSpec { domain: Domain::Goal, variant: Variant::Original, max_steps: None },
+        env: EnvSpec::new(Domain::Goal, Variant::Original),
         features: q_features::goal_orig(),
         policy: goal_policy(ParamFeatures::GoalKick5),
         softmax: SoftmaxRule::Orig,
@@ -295,7 +338,7 @@ fn platform_orig(name: &str, description: &str, algorithm: Algorithm) -> Preset 
     Preset {
         name: name.into(),
         description: description.into(),
-        env: EnvSpec { domain: Domain::Platform, variant: Variant::Original, max_steps: Some(ORIG_PLATFORM_GUARD) },
+        env: EnvSpec { max_steps: Some(ORIG_PLATFORM_GUARD), ..EnvSpec::new(Domain::Platform, Variant::Original) },
         features: q_features::platform_orig(),
         policy: platform_policy(ParamFeatures::PlatformOrig),
         softmax: SoftmaxRule::Orig,
@@ -313,6 +356,7 @@ fn goal_sarsa(bootstrap_terminal: bool) -> SarsaParams {
         gamma: 0.9,
         smdp_discount: false,
         bootstrap_terminal,
+        truncation: TruncationRule::AsTerminal,
     }
 }
 
@@ -325,12 +369,13 @@ fn platform_sarsa(bound: AlphaBound) -> SarsaParams {
         gamma: 0.999,
         smdp_discount: true,
         bootstrap_terminal: false,
+        truncation: TruncationRule::AsTerminal,
     }
 }
 
 /// ORIG Goal's Q-PAMDP: softmax τ = 1 in every phase, eNAC rollouts included (§4.6, §11.13).
 fn goal_qpamdp_orig(schedule: QPamdpSchedule) -> Algorithm {
-    Algorithm::Qpamdp(QPamdpParams {
+    Algorithm::QPamdp(QPamdpParams {
         sarsa: goal_sarsa(true),
         enac: EnacParams::goal(),
         baseline: BaselineFeatures::GoalPlayerY,
@@ -347,7 +392,7 @@ fn goal_qpamdp_orig(schedule: QPamdpSchedule) -> Algorithm {
 /// ORIG Platform's Q-PAMDP: 10 000 initial Sarsa episodes with τ = 1 × 0.996, greedy eNAC
 /// rollouts, re-learn phases with τ reset to 1 (§2, §4.6).
 fn platform_qpamdp_orig(relearn_episodes: u64, relearn_cooling: f64, updates_per_cycle: u64) -> Algorithm {
-    Algorithm::Qpamdp(QPamdpParams {
+    Algorithm::QPamdp(QPamdpParams {
         sarsa: platform_sarsa(AlphaBound::Orig),
         enac: EnacParams::platform(),
         baseline: BaselineFeatures::Constant,

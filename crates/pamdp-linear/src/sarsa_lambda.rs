@@ -1,14 +1,15 @@
 //! Gradient-descent Sarsa(λ) with linear features and accumulating traces: the paper's
-//! Q-LEARN (`algorithms.md` §4, corrections C8 of `learner-goldens.md`).
+//! Q-LEARN (`docs/algorithms.md` §4).
 //!
 //! One [`SarsaLambda::update`] per decision, in the references' order:
 //! `Γ ← γ^k` (SMDP) or `γ`; `δ ← r − ω_a·φ + [bootstrap] Γ ω_{a'}·φ'` with the pre-update
 //! weights; `e_b ← λγ e_b` for every `b` (plain γ), `e_a ← e_a + φ`; the adaptive-α bound, if
-//! any; `ω_b ← ω_b + (α δ) e_b / ν` for every `b`.
+//! any; `ω_b ← ω_b + (α δ) e_b / ν` for every `b`. Both checks (a finite δ, a finite bound) come
+//! before anything changes, so a failed update leaves the weights, the traces and α as they were.
 
+use pamdp_core::ParamError;
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParamError;
 use crate::linear_q::{LinearQ, dot, dot_scaled};
 use crate::traces::AccumulatingTraces;
 
@@ -51,6 +52,19 @@ pub enum AlphaBound {
     Mpdqn,
 }
 
+/// How a transition that a step limit cut off (truncated, not terminated) is learned from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TruncationRule {
+    /// As a terminal transition (every reference: a timeout ends the episode like any other
+    /// end, so whether it bootstraps follows `bootstrap_terminal`). Every preset's value.
+    #[default]
+    AsTerminal,
+    /// As a non-terminal one: bootstrap from `ω_{a'}·φ'` (the textbook treatment of a time limit
+    /// that is not part of the task).
+    Bootstrap,
+}
+
 /// The hyper-parameters of Sarsa(λ) (§4, tables of §10).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -65,6 +79,9 @@ pub struct SarsaParams {
     pub smdp_discount: bool,
     /// Bootstrap even on the terminal transition (§4.1: ORIG Goal's bug, reproduced).
     pub bootstrap_terminal: bool,
+    /// How a truncated transition is treated (§4.1; default and every preset: as terminal).
+    #[serde(default)]
+    pub truncation: TruncationRule,
 }
 
 impl SarsaParams {
@@ -94,8 +111,8 @@ impl SarsaParams {
     }
 }
 
-/// One decision as Sarsa sees it: `(φ, a, r, φ', a')`, whether it ended the episode and the
-/// frames it took.
+/// One decision as Sarsa sees it: `(φ, a, r, φ', a')`, how it ended the episode (if it did) and
+/// the frames it took.
 #[derive(Debug, Clone, Copy)]
 pub struct Transition<'a> {
     /// φ(s).
@@ -108,8 +125,10 @@ pub struct Transition<'a> {
     pub phi_next: &'a [f64],
     /// The action chosen in `s'` (sampled before the update, §1).
     pub action_next: usize,
-    /// Whether the episode ended (terminated or truncated).
-    pub terminal: bool,
+    /// Whether the dynamics ended the episode.
+    pub terminated: bool,
+    /// Whether a step limit ended it (never together with `terminated`).
+    pub truncated: bool,
     /// The simulator frames the decision took (`k` of γ^k).
     pub frames: u32,
 }
@@ -125,12 +144,21 @@ pub struct UpdateInfo {
     pub bound: Option<f64>,
 }
 
-/// A non-finite TD error or bound: the weights were left unchanged.
+/// Why an update was refused; the weights, the traces and α were left unchanged.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("non-finite TD error δ = {delta}")]
-pub struct NonFiniteTd {
-    /// The offending δ.
-    pub delta: f64,
+pub enum SarsaUpdateError {
+    /// The TD error δ is NaN or infinite (e.g. from a non-finite reward or weights).
+    #[error("the TD error δ = {delta} is not finite")]
+    NonFiniteTdError {
+        /// The offending δ.
+        delta: f64,
+    },
+    /// The adaptive step size's bound β is NaN or infinite (traces or features out of range).
+    #[error("the adaptive step-size bound β = {beta} is not finite")]
+    NonFiniteBound {
+        /// The offending β.
+        beta: f64,
+    },
 }
 
 /// Sarsa(λ)'s own state: the traces and the α in force. The action values ω it updates belong
@@ -141,6 +169,9 @@ pub struct SarsaLambda {
     traces: AccumulatingTraces,
     inv_nu: Vec<f64>,
     alpha: f64,
+    /// Scratch for the adaptive bound: the updated traces `e'_a` and `e'_{a'}`, computed before
+    /// anything is changed.
+    bound_traces: [Vec<f64>; 2],
 }
 
 impl SarsaLambda {
@@ -151,11 +182,14 @@ impl SarsaLambda {
             StepSize::Fixed { alpha } => alpha,
             StepSize::Decaying { alpha0, .. } | StepSize::Adaptive { alpha0, .. } => alpha0,
         };
+        let adaptive = matches!(params.alpha, StepSize::Adaptive { .. });
+        let scratch = || if adaptive { vec![0.0; nu.len()] } else { Vec::new() };
         Self {
             params,
             traces: AccumulatingTraces::zeros(n_actions, nu.len()),
             inv_nu: nu.iter().map(|v| 1.0 / v).collect(),
             alpha,
+            bound_traces: [scratch(), scratch()],
         }
     }
 
@@ -183,9 +217,9 @@ impl SarsaLambda {
         }
     }
 
-    /// One Sarsa(λ) update of the action values `q`. Fails, leaving the weights as they were, if
-    /// δ or the bound is not finite.
-    pub fn update(&mut self, q: &mut LinearQ, t: &Transition<'_>) -> Result<UpdateInfo, NonFiniteTd> {
+    /// One Sarsa(λ) update of the action values `q`. Fails, changing nothing, if δ or the
+    /// adaptive bound is not finite.
+    pub fn update(&mut self, q: &mut LinearQ, t: &Transition<'_>) -> Result<UpdateInfo, SarsaUpdateError> {
         let q_next = q.value(t.action_next, t.phi_next);
         self.update_with_next_value(q, t, q_next)
     }
@@ -197,25 +231,33 @@ impl SarsaLambda {
         q: &mut LinearQ,
         t: &Transition<'_>,
         q_next: f64,
-    ) -> Result<UpdateInfo, NonFiniteTd> {
+    ) -> Result<UpdateInfo, SarsaUpdateError> {
         let p = self.params;
         let discount = if p.smdp_discount { libm::pow(p.gamma, f64::from(t.frames)) } else { p.gamma };
+        let terminal = t.terminated || (t.truncated && p.truncation == TruncationRule::AsTerminal);
         let q_sa = q.value(t.action, t.phi);
         let mut delta = t.reward - q_sa;
-        if !t.terminal || p.bootstrap_terminal {
+        if !terminal || p.bootstrap_terminal {
             delta += discount * q_next;
         }
         if !delta.is_finite() {
-            return Err(NonFiniteTd { delta });
+            return Err(SarsaUpdateError::NonFiniteTdError { delta });
         }
-        self.traces.decay_and_accumulate(p.lambda * p.gamma, t.action, t.phi);
-        let bound = match p.alpha {
-            StepSize::Adaptive { bound, .. } => Some(self.apply_bound(bound, discount, t)),
+        let decay = p.lambda * p.gamma;
+        let bounded = match p.alpha {
+            StepSize::Adaptive { bound, .. } => {
+                let beta = self.bound(bound, decay, discount, terminal, t);
+                if !beta.is_finite() {
+                    return Err(SarsaUpdateError::NonFiniteBound { beta });
+                }
+                if bound == AlphaBound::Orig || beta < 0.0 {
+                    self.alpha = self.alpha.min(1.0 / beta.abs());
+                }
+                Some(beta)
+            }
             _ => None,
         };
-        if bound.is_some_and(|b| !b.is_finite()) {
-            return Err(NonFiniteTd { delta });
-        }
+        self.traces.decay_and_accumulate(decay, t.action, t.phi);
         let step = self.alpha * delta;
         let n = self.inv_nu.len();
         for (w, e) in q.omega_mut().chunks_exact_mut(n).zip(self.traces.all().chunks_exact(n)) {
@@ -223,26 +265,34 @@ impl SarsaLambda {
                 *w += step * e * inv_nu;
             }
         }
-        Ok(UpdateInfo { delta, alpha: self.alpha, bound })
+        Ok(UpdateInfo { delta, alpha: self.alpha, bound: bounded })
     }
 
-    fn apply_bound(&mut self, form: AlphaBound, discount: f64, t: &Transition<'_>) -> f64 {
-        let e_a = self.traces.trace(t.action);
-        let e_next = self.traces.trace(t.action_next);
-        let beta = match form {
+    /// The adaptive bound's β of `form`, from the traces as this step's decay and accumulation
+    /// will leave them (computed into scratch, nothing changed):
+    /// ORIG `γ (e'_{a'}·φ') − e'_a·φ`; MPDQN `−e'_a·(φ/ν) + [not terminal] Γ e'_{a'}·(φ'/ν)`.
+    fn bound(&mut self, form: AlphaBound, decay: f64, discount: f64, terminal: bool, t: &Transition<'_>) -> f64 {
+        let [e_a, e_next] = &mut self.bound_traces;
+        for ((e, &old), &p) in e_a.iter_mut().zip(self.traces.trace(t.action)).zip(t.phi) {
+            *e = old * decay + p;
+        }
+        if t.action_next == t.action {
+            e_next.copy_from_slice(e_a);
+        } else {
+            for (e, &old) in e_next.iter_mut().zip(self.traces.trace(t.action_next)) {
+                *e = old * decay;
+            }
+        }
+        match form {
             AlphaBound::Orig => self.params.gamma * dot(e_next, t.phi_next) - dot(e_a, t.phi),
             AlphaBound::Mpdqn => {
                 let mut beta = -dot_scaled(e_a, t.phi, &self.inv_nu);
-                if !t.terminal {
+                if !terminal {
                     beta += discount * dot_scaled(e_next, t.phi_next, &self.inv_nu);
                 }
                 beta
             }
-        };
-        if form == AlphaBound::Orig || beta < 0.0 {
-            self.alpha = self.alpha.min(1.0 / beta.abs());
         }
-        beta
     }
 }
 
@@ -251,7 +301,14 @@ mod tests {
     use super::*;
 
     fn params(alpha: StepSize) -> SarsaParams {
-        SarsaParams { alpha, lambda: 0.5, gamma: 0.9, smdp_discount: false, bootstrap_terminal: false }
+        SarsaParams {
+            alpha,
+            lambda: 0.5,
+            gamma: 0.9,
+            smdp_discount: false,
+            bootstrap_terminal: false,
+            truncation: TruncationRule::AsTerminal,
+        }
     }
 
     fn fresh(params: SarsaParams, n_actions: usize, nu: &[f64]) -> (SarsaLambda, LinearQ) {
@@ -259,7 +316,16 @@ mod tests {
     }
 
     fn transition<'a>(phi: &'a [f64], a: usize, r: f64, phi_next: &'a [f64], a_next: usize) -> Transition<'a> {
-        Transition { phi, action: a, reward: r, phi_next, action_next: a_next, terminal: false, frames: 1 }
+        Transition {
+            phi,
+            action: a,
+            reward: r,
+            phi_next,
+            action_next: a_next,
+            terminated: false,
+            truncated: false,
+            frames: 1,
+        }
     }
 
     #[test]
@@ -282,7 +348,7 @@ mod tests {
 
     #[test]
     fn terminal_transitions_bootstrap_only_when_asked() {
-        let t = Transition { terminal: true, ..transition(&[1.0], 0, 1.0, &[1.0], 0) };
+        let t = Transition { terminated: true, ..transition(&[1.0], 0, 1.0, &[1.0], 0) };
         for (boot, expected) in [(false, 1.0), (true, 1.0 + 0.9 * 0.5)] {
             let (mut s, mut q) =
                 fresh(SarsaParams { bootstrap_terminal: boot, ..params(StepSize::Fixed { alpha: 0.1 }) }, 1, &[1.0]);
@@ -322,7 +388,7 @@ mod tests {
         assert!((info.bound.unwrap() - 0.55).abs() < 1e-15);
         assert_eq!(info.alpha, 1.0);
         // At a terminal transition only −e·φ/ν counts: e = 0.45·0.5 + 4 = 4.225, β = −4.225·2 = −8.45.
-        let t = Transition { terminal: true, ..transition(&[4.0], 0, 0.0, &[3.0], 0) };
+        let t = Transition { terminated: true, ..transition(&[4.0], 0, 0.0, &[3.0], 0) };
         let info = s.update(&mut q, &t).unwrap();
         assert!((info.bound.unwrap() + 8.45).abs() < 1e-12);
         assert!((info.alpha - 1.0 / 8.45).abs() < 1e-15);
@@ -338,8 +404,35 @@ mod tests {
     #[test]
     fn a_nan_reward_is_an_error_and_changes_nothing() {
         let (mut s, mut q) = fresh(params(StepSize::Fixed { alpha: 0.1 }), 1, &[1.0]);
-        assert!(s.update(&mut q, &transition(&[1.0], 0, f64::NAN, &[1.0], 0)).is_err());
+        let err = s.update(&mut q, &transition(&[1.0], 0, f64::NAN, &[1.0], 0)).unwrap_err();
+        assert!(matches!(err, SarsaUpdateError::NonFiniteTdError { .. }), "{err}");
         assert_eq!(q.omega(), &[0.0]);
+    }
+
+    #[test]
+    fn a_non_finite_bound_is_an_error_that_leaves_traces_and_alpha_unchanged() {
+        let adaptive = params(StepSize::Adaptive { alpha0: 1.0, bound: AlphaBound::Orig });
+        let (mut s, mut q) = fresh(adaptive, 2, &[1.0, 1.0]);
+        s.update(&mut q, &transition(&[1.0, 0.5], 0, 0.0, &[0.5, 0.5], 1)).unwrap();
+        let (traces, alpha, omega) = (s.traces.clone(), s.alpha(), q.clone());
+        // φ' = ±inf makes β infinite while δ stays finite (ω_{a'}·φ' = 0·inf is NaN, so use a' with
+        // zero weights through the given q_next).
+        let wild = [f64::INFINITY, 1.0];
+        let t = transition(&[1.0, 1.0], 1, 0.0, &wild, 0);
+        let err = s.update_with_next_value(&mut q, &t, 0.0).unwrap_err();
+        assert!(matches!(err, SarsaUpdateError::NonFiniteBound { .. }), "{err}");
+        assert_eq!((s.traces.clone(), s.alpha(), q), (traces, alpha, omega));
+    }
+
+    #[test]
+    fn a_truncated_transition_bootstraps_only_when_the_rule_says_so() {
+        let t = Transition { truncated: true, ..transition(&[1.0], 0, 1.0, &[1.0], 0) };
+        for (rule, expected) in [(TruncationRule::AsTerminal, 1.0), (TruncationRule::Bootstrap, 1.0 + 0.9 * 0.5)] {
+            let (mut s, mut q) =
+                fresh(SarsaParams { truncation: rule, ..params(StepSize::Fixed { alpha: 0.1 }) }, 1, &[1.0]);
+            q.omega_mut()[0] = 0.5;
+            assert!((s.update(&mut q, &t).unwrap().delta - (expected - 0.5)).abs() < 1e-15, "{rule:?}");
+        }
     }
 
     #[test]

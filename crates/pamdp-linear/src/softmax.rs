@@ -1,9 +1,9 @@
-//! The discrete policy π^d: a softmax (Boltzmann) distribution over linear scores h_b(s) with
+//! The discrete policy π^d: a softmax (Boltzmann) distribution over linear preferences h_b(s) with
 //! temperature τ, and the two reference code bases' ways of sampling from it
 //! (algorithms.md §1 and §4.6; learner-goldens.md Corrections C4 and C5).
 //!
-//! `π^d(b|s) = exp(h_b/τ) / Σ_c exp(h_c/τ)`, evaluated as the references do: the scores are divided
-//! by τ first and the largest scaled score is subtracted before `exp`, which reproduces their
+//! `π^d(b|s) = exp(h_b/τ) / Σ_c exp(h_c/τ)`, evaluated as the references do: the preferences are divided
+//! by τ first and the largest scaled preference is subtracted before `exp`, which reproduces their
 //! probability vectors bit for bit. τ = 0 is the greedy policy (one-hot at the first maximum).
 //!
 //! A draw `u ~ U[0, 1)` is turned into an action by walking the probabilities with subtraction,
@@ -58,11 +58,11 @@ impl SoftmaxRule {
 
 /// π^d(b|s) = exp(q_b/τ)/Σ exp(q_c/τ), max subtracted; τ = 0 → one-hot at the first maximum.
 ///
-/// Writes one probability per score into `out[..q.len()]`. The scaled scores `q_b/τ` are formed
+/// Writes one probability per preference into `out[..q.len()]`. The scaled preferences `q_b/τ` are formed
 /// first and their maximum subtracted (the references' order, bit-exact on their data); if a
-/// scaled score overflows to ±∞ the differences `(q_b − max q)/τ` are used instead, so finite `q`
+/// scaled preference overflows to ±∞ the differences `(q_b − max q)/τ` are used instead, so finite `q`
 /// and τ never give NaN. Any τ that is not positive (0, negative, NaN) is treated as τ = 0.
-/// The scores must be finite for the result to be a distribution.
+/// The preferences must be finite for the result to be a distribution.
 ///
 /// # Panics
 /// If `out` is shorter than `q`.
@@ -94,7 +94,7 @@ fn one_hot(i: usize, out: &mut [f64]) {
     out.iter_mut().enumerate().for_each(|(j, p)| *p = if j == i { 1.0 } else { 0.0 });
 }
 
-/// First index of the maximum (`numpy.argmax`); 0 for an empty slice. A NaN score never wins
+/// First index of the maximum (`numpy.argmax`); 0 for an empty slice. A NaN preference never wins
 /// unless it comes first.
 pub fn greedy(q: &[f64]) -> usize {
     let mut best = 0;
@@ -145,6 +145,25 @@ pub fn select(rule: SoftmaxRule, q: &[f64], tau: f64, probs: &mut [f64], rng: &m
     walk(probs, u, rule).unwrap_or_else(|| last_non_zero(probs))
 }
 
+/// `g_b += (1[a = b] − π^d(b|s)) φ(s) / τ` for every action b: the log-gradient of the softmax
+/// policy with linear preferences `h_b = ω_b·φ(s)` with respect to ω, `∂ log π^d(a|s) / ∂ω_b`,
+/// accumulated into `g` (action-major blocks of `φ.len()`), as direct eNAC differentiates it
+/// (`docs/algorithms.md` §7). `probs` is scratch of length ≥ `h.len()` and holds π^d(·|s)
+/// afterwards. τ must be positive.
+///
+/// # Panics
+/// If `probs` is shorter than `h` or `g` is not `h.len() · φ.len()` long.
+pub fn add_grad_log(h: &[f64], tau: f64, a: usize, phi: &[f64], probs: &mut [f64], g: &mut [f64]) {
+    assert_eq!(g.len(), h.len() * phi.len(), "softmax log-gradient length");
+    probabilities(h, tau, probs);
+    for (b, block) in g.chunks_exact_mut(phi.len()).enumerate() {
+        let coef = (f64::from(u8::from(a == b)) - probs[b]) / tau;
+        for (gi, p) in block.iter_mut().zip(phi) {
+            *gi += coef * p;
+        }
+    }
+}
+
 /// The last index with a positive probability (0 if there is none).
 fn last_non_zero(probs: &[f64]) -> usize {
     probs.iter().rposition(|&p| p > 0.0).unwrap_or(0)
@@ -176,7 +195,7 @@ mod tests {
     }
 
     #[test]
-    fn overflowing_scaled_scores_fall_back_to_differences() {
+    fn overflowing_scaled_preferences_fall_back_to_differences() {
         let mut p = [0.0; 3];
         probabilities(&[1e300, 1e300, -1e300], 1e-300, &mut p);
         assert_eq!(p, [0.5, 0.5, 0.0]);
@@ -235,7 +254,30 @@ mod tests {
         }
     }
 
-    fn scores() -> impl Strategy<Value = Vec<f64>> {
+    #[test]
+    fn the_log_gradient_matches_finite_differences() {
+        // h_b = ω_b·φ with two actions and two features: d/dω_{b,i} log π(a) = (1[a=b] − π_b) φ_i / τ.
+        let (phi, tau, a) = ([0.7, -1.3], 0.8, 1);
+        let omega = [0.2, -0.4, 0.9, 0.1];
+        let log_pi = |w: &[f64]| {
+            let h = [w[0] * phi[0] + w[1] * phi[1], w[2] * phi[0] + w[3] * phi[1]];
+            let mut p = [0.0; 2];
+            probabilities(&h, tau, &mut p);
+            p[a].ln()
+        };
+        let h = [omega[0] * phi[0] + omega[1] * phi[1], omega[2] * phi[0] + omega[3] * phi[1]];
+        let mut g = [0.5; 4];
+        add_grad_log(&h, tau, a, &phi, &mut [0.0; 2], &mut g);
+        for i in 0..4 {
+            let (mut up, mut down) = (omega, omega);
+            up[i] += 1e-6;
+            down[i] -= 1e-6;
+            let numeric = (log_pi(&up) - log_pi(&down)) / 2e-6;
+            assert_relative_eq!(g[i] - 0.5, numeric, max_relative = 1e-7);
+        }
+    }
+
+    fn preferences() -> impl Strategy<Value = Vec<f64>> {
         let magnitude = prop_oneof![-1e3..1e3f64, -1e300..1e300f64, -1.0..1.0f64];
         prop::collection::vec(magnitude, 1..8)
     }
@@ -246,7 +288,7 @@ mod tests {
 
     proptest! {
         #[test]
-        fn probabilities_form_a_distribution(q in scores(), tau in temperatures()) {
+        fn probabilities_form_a_distribution(q in preferences(), tau in temperatures()) {
             let mut p = vec![0.0; q.len()];
             probabilities(&q, tau, &mut p);
             prop_assert!(p.iter().all(|x| (0.0..=1.0).contains(x)), "{p:?}");

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParamError;
+use pamdp_core::ParamError;
 
 /// τ at the start of a phase, and its per-episode cooling factor. `start = 0` is greedy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

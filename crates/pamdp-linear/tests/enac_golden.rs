@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::load;
+use common::{close, load, scaled_deviation};
 
 use pamdp_linear::enac::{BaselineFeatures, EnacBatch, EnacParams, NUMPY_RCOND, apply_step};
 use serde::Deserialize;
@@ -37,7 +37,7 @@ struct File {
 /// The largest `|mine − ref| / max(1, |ref|)`.
 fn max_scaled_deviation(mine: &[f64], reference: &[f64]) -> f64 {
     assert_eq!(mine.len(), reference.len());
-    mine.iter().zip(reference).map(|(m, r)| (m - r).abs() / r.abs().max(1.0)).fold(0.0, f64::max)
+    mine.iter().zip(reference).map(|(m, r)| scaled_deviation(*m, *r)).fold(0.0, f64::max)
 }
 
 /// A start state whose baseline features are the recorded φ0: s0\[1\] = p_y for Goal (φ0 = (1,
@@ -106,7 +106,8 @@ fn check_file(name: &str, baseline: BaselineFeatures, normalise: bool) -> [f64; 
 
 fn check_close(label: &str, what: &str, mine: &[f64], reference: &[f64]) -> f64 {
     let deviation = max_scaled_deviation(mine, reference);
-    assert!(deviation <= 1e-9, "{label}: {what} off by {deviation:e}\nmine {mine:?}\nref  {reference:?}");
+    let all_close = mine.iter().zip(reference).all(|(m, r)| close(*m, *r));
+    assert!(all_close, "{label}: {what} off by {deviation:e}\nmine {mine:?}\nref  {reference:?}");
     deviation
 }
 

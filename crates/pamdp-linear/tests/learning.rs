@@ -4,8 +4,11 @@
 //! a near-greedy softmax (τ = 0.01) that starts uniform (ω = 0): there the training returns
 //! of the last episodes beat those of the first.
 
-use pamdp_core::seed::{derive_seed, rng_from_seed};
-use pamdp_linear::{Trainer, evaluate_greedy, presets};
+mod common;
+
+use pamdp_core::evaluate_greedy;
+use pamdp_core::seed::derive_seed;
+use pamdp_linear::{LinearLearner, presets};
 
 const EVAL_EPISODES: u64 = 200;
 
@@ -13,17 +16,16 @@ const EVAL_EPISODES: u64 = 200;
 fn before_and_after(name: &str, episodes: u64, seed: u64) -> (f64, f64) {
     let preset = presets::by_name(name).unwrap();
     let goal = preset.env.domain == pamdp_domains::Domain::Goal;
-    let mut trainer = Trainer::new(preset.clone()).unwrap();
-    let metric = |trainer: &mut Trainer| {
-        let mut eval_env = preset.env.build(1000 + seed);
-        let eval = evaluate_greedy(trainer.agent_mut(), eval_env.as_mut(), EVAL_EPISODES).unwrap();
+    let mut learner = LinearLearner::new(preset.clone(), seed + 1).unwrap();
+    let metric = |learner: &mut LinearLearner| {
+        let mut eval_env = preset.env.live(1000 + seed);
+        let eval = evaluate_greedy(learner.agent_mut(), eval_env.as_mut(), EVAL_EPISODES).unwrap();
         if goal { eval.success_rate } else { eval.mean_return }
     };
-    let before = metric(&mut trainer);
-    let mut env = preset.env.build(seed);
-    let mut rng = rng_from_seed(seed + 1);
-    trainer.train(env.as_mut(), episodes, &mut rng, &mut |_, _| {}).unwrap();
-    let after = metric(&mut trainer);
+    let before = metric(&mut learner);
+    let mut env = preset.env.live(seed);
+    common::train(&mut learner, env.as_mut(), episodes, None);
+    let after = metric(&mut learner);
     eprintln!("{name}: {before:.3} → {after:.3} after {episodes} episodes");
     (before, after)
 }
@@ -47,8 +49,8 @@ fn goal_qpamdp_inf_orig_learns() {
 }
 
 #[test]
-fn goal_enac_orig_learns() {
-    assert_learns("goal-enac-orig", 3000, 1, 0.05);
+fn goal_direct_enac_orig_learns() {
+    assert_learns("goal-direct-enac-orig", 3000, 1, 0.05);
 }
 
 #[test]
@@ -72,17 +74,17 @@ fn platform_qpamdp_inf_orig_learns() {
 }
 
 #[test]
-fn platform_enac_orig_learns() {
-    let preset = presets::by_name("platform-enac-orig").unwrap();
-    let mut trainer = Trainer::new(preset.clone()).unwrap();
-    // The streams of `pamdp train --preset platform-enac-orig --seed 0`.
-    let mut env = preset.env.build(derive_seed(0, "env", 0));
-    let mut rng = rng_from_seed(derive_seed(0, "agent", 0));
-    let mut returns = Vec::new();
-    trainer.train(env.as_mut(), 3000, &mut rng, &mut |r, _| returns.push(r.ret)).unwrap();
+fn platform_direct_enac_orig_learns() {
+    let preset = presets::by_name("platform-direct-enac-orig").unwrap();
+    // The streams of `pamdp train --preset platform-direct-enac-orig --seed 0`.
+    let mut learner = LinearLearner::new(preset.clone(), derive_seed(0, "agent", 0)).unwrap();
+    let mut env = preset.env.live(derive_seed(0, "env", 0));
+    let returns: Vec<f64> = common::train(&mut learner, env.as_mut(), 3000, None).iter().map(|r| r.ret).collect();
     let mean = |r: &[f64]| r.iter().sum::<f64>() / r.len() as f64;
     let (first, last) = (mean(&returns[..500]), mean(&returns[2500..]));
-    eprintln!("platform-enac-orig: training return {first:.3} in the first 500 episodes, {last:.3} in the last 500");
+    eprintln!(
+        "platform-direct-enac-orig: training return {first:.3} in the first 500 episodes, {last:.3} in the last 500"
+    );
     assert!(last > first + 0.1, "first 500 episodes {first}, last 500 {last}");
 }
 

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{TOLERANCE, floats, load};
+use common::{close, floats, load, scaled_deviation};
 
 use pamdp_linear::{GaussianPolicy, GaussianSpec, ParamFeatures, ScoreForm, goal_policy, platform_policy};
 use serde_json::Value;
@@ -21,8 +21,8 @@ impl Deviation {
         assert_eq!(mine.len(), reference.len(), "{what}: length");
         for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
             let absolute = (m - r).abs();
-            let scaled = absolute / r.abs().max(1.0);
-            assert!(scaled <= TOLERANCE, "{what}[{i}]: ours {m}, reference {r}");
+            let scaled = scaled_deviation(*m, *r);
+            assert!(close(*m, *r), "{what}[{i}]: ours {m}, reference {r}");
             self.absolute = self.absolute.max(absolute);
             self.scaled = self.scaled.max(scaled);
         }

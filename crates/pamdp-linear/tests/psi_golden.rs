@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{TOLERANCE, float, floats, load};
+use common::{close, float, floats, load, scaled_deviation};
 
 use pamdp_linear::{GaussianPolicy, GaussianSpec, ParamFeatures, goal_policy, keeper_projection, platform_policy};
 use serde_json::Value;
@@ -33,8 +33,8 @@ impl Deviation {
                 assert!(m.is_nan(), "{what}[{i}]: reference NaN, ours {m}");
                 continue;
             }
-            let scaled = (m - r).abs() / r.abs().max(1.0);
-            assert!(scaled <= TOLERANCE, "{what}[{i}]: ours {m}, reference {r}");
+            let scaled = scaled_deviation(*m, *r);
+            assert!(close(*m, *r), "{what}[{i}]: ours {m}, reference {r}");
             self.0 = self.0.max(scaled);
         }
     }

@@ -6,7 +6,7 @@
 //! which solves the linear Bellman equations below.
 
 use pamdp_core::seed::rng_from_seed;
-use pamdp_linear::{LinearQ, SarsaLambda, SarsaParams, StepSize, Transition};
+use pamdp_linear::{LinearQ, SarsaLambda, SarsaParams, StepSize, Transition, TruncationRule};
 use rand::RngExt;
 
 const N: usize = 5;
@@ -48,6 +48,7 @@ fn sarsa_lambda_learns_the_uniform_policys_action_values() {
         gamma: GAMMA,
         smdp_discount: false,
         bootstrap_terminal: false,
+        truncation: TruncationRule::AsTerminal,
     };
     params.validate("sarsa").unwrap();
     let mut sarsa = SarsaLambda::new(params, 2, &[1.0; N]);
@@ -63,8 +64,16 @@ fn sarsa_lambda_learns_the_uniform_policys_action_values() {
             let a2 = rng.random_range(0..2);
             let (phi, phi_next) = (one_hot(s), one_hot(s2));
             let reward = if terminal { 1.0 } else { 0.0 };
-            let t =
-                Transition { phi: &phi, action: a, reward, phi_next: &phi_next, action_next: a2, terminal, frames: 1 };
+            let t = Transition {
+                phi: &phi,
+                action: a,
+                reward,
+                phi_next: &phi_next,
+                action_next: a2,
+                terminated: terminal,
+                truncated: false,
+                frames: 1,
+            };
             sarsa.update(&mut q, &t).unwrap();
             if terminal {
                 break;

@@ -1,5 +1,5 @@
 //! Conformance: the 16 recorded Sarsa(λ) episodes of the reference code bases
-//! (`data/golden/learners/sarsa_*.json`, `learner-goldens.md` §3.6), replayed through
+//! (`data/golden/learners/sarsa_*.json`, `docs/algorithms.md` §12), replayed through
 //! [`SarsaLambda::update`] from the recorded φ, actions, rewards and frames: every TD error,
 //! every α in force (adaptive bounds included), the weights after the first steps and at the end.
 
@@ -7,37 +7,19 @@ mod common;
 
 use common::{close, floats, load};
 
-use pamdp_linear::{AlphaBound, FourierBasis, LinearQ, SarsaLambda, SarsaParams, StepSize, Transition};
+use pamdp_linear::{Algorithm, FourierBasis, LinearQ, SarsaLambda, SarsaParams, Transition, presets};
 use serde_json::Value;
 
-/// The code base's Sarsa settings (`algorithms.md` §4, §10).
+/// The code base's Sarsa settings: those of its Q-PAMDP preset on the domain, so the test also
+/// checks that the presets hold the references' settings.
 fn params(codebase: &str, domain: &str) -> SarsaParams {
-    match (codebase, domain) {
-        ("orig", "goal") => SarsaParams {
-            alpha: StepSize::Fixed { alpha: 0.01 },
-            lambda: 0.1,
-            gamma: 0.9,
-            smdp_discount: false,
-            bootstrap_terminal: true,
-        },
-        ("mpdqn", "goal") => SarsaParams {
-            alpha: StepSize::Fixed { alpha: 0.01 },
-            lambda: 0.1,
-            gamma: 0.9,
-            smdp_discount: false,
-            bootstrap_terminal: false,
-        },
-        (_, "platform") => SarsaParams {
-            alpha: StepSize::Adaptive {
-                alpha0: 1.0,
-                bound: if codebase == "orig" { AlphaBound::Orig } else { AlphaBound::Mpdqn },
-            },
-            lambda: 0.5,
-            gamma: 0.999,
-            smdp_discount: true,
-            bootstrap_terminal: false,
-        },
-        _ => unreachable!(),
+    let name = match (codebase, domain) {
+        ("orig", _) => format!("{domain}-qpamdp1-orig"),
+        _ => format!("{domain}-qpamdp-mpdqn"),
+    };
+    match presets::by_name(&name).unwrap().algorithm {
+        Algorithm::QPamdp(p) => p.sarsa,
+        other => panic!("{name} is not a Q-PAMDP preset: {other:?}"),
     }
 }
 
@@ -102,7 +84,8 @@ fn replay(codebase: &str, domain: &str, ep: usize, our_phi: bool) -> f64 {
             reward: step["r"].as_f64().unwrap(),
             phi_next: &phi_next,
             action_next: step["a_next"].as_u64().unwrap() as usize,
-            terminal: step["terminal"].as_bool().unwrap(),
+            terminated: step["terminal"].as_bool().unwrap(),
+            truncated: false,
             frames: step["k"].as_u64().unwrap() as u32,
         };
         let q_sa = q.value(t.action, t.phi);

@@ -4,14 +4,12 @@
 //!
 //! Pure Rust, so it is tested without an interpreter; `vector.rs` exposes it to Python.
 
-use std::fmt;
-
 use numpy::ndarray::ArrayView2;
-use pamdp_core::{ActionError, EnvError, ParamAction, ParamActionSpace};
-use pamdp_domains::{Domain, Variant};
+use pamdp_core::{ActionError, EnvError, ParamAction, ParamActionSpace, unknown_action};
+use pamdp_domains::{BoxedEnv, Domain, EnvSpec, Variant};
 use rayon::prelude::*;
 
-use crate::simulator::{BoxedEnv, build_live_env};
+use crate::actions::shape_text;
 
 /// The parameters of a batch of actions, as Gymnasium lays them out.
 #[derive(Debug, Clone)]
@@ -27,7 +25,7 @@ impl BatchParams<'_> {
     /// Checks the arrays' shapes against `n` copies of `space`.
     fn check_shapes(&self, n: usize, space: &ParamActionSpace) -> Result<(), BatchError> {
         let shape_error = |what: String, expected: (usize, usize), got: &[usize]| {
-            Err(BatchError::Shape(format!("{what} must have shape {expected:?}, got {got:?}")))
+            Err(BatchError::Shape(format!("{what} must have shape {expected:?}, got {}", shape_text(got))))
         };
         match self {
             BatchParams::PerAction(arrays) => {
@@ -68,12 +66,14 @@ impl BatchParams<'_> {
     }
 }
 
-/// Why a batch could not be stepped. Nothing was stepped when one is returned.
-#[derive(Debug, Clone, PartialEq)]
+/// Why a batch could not be stepped or built. Nothing was stepped when one is returned.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BatchError {
     /// An array's length or shape does not fit the batch.
+    #[error("{0}")]
     Shape(String),
     /// Copy `copy`'s action index is not one of the actions.
+    #[error("environment {copy}: {}", unknown_action(index, *count))]
     Index {
         /// The copy's index.
         copy: usize,
@@ -83,6 +83,7 @@ pub enum BatchError {
         count: usize,
     },
     /// Copy `copy`'s action does not fit the action space.
+    #[error("environment {copy}: {cause}")]
     Action {
         /// The copy's index.
         copy: usize,
@@ -90,30 +91,27 @@ pub enum BatchError {
         cause: ActionError,
     },
     /// `step` before the first `reset`.
+    #[error("reset the vector environment before the first step")]
     NeedsReset,
     /// A simulator refused a checked action (not expected to happen).
+    #[error("environment {copy}: {cause}")]
     Env {
         /// The copy's index.
         copy: usize,
         /// The simulator's error.
         cause: EnvError,
     },
-}
-
-impl fmt::Display for BatchError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            BatchError::Shape(message) => f.write_str(message),
-            BatchError::Index { copy, index, count } => write!(
-                f,
-                "environment {copy}: action index {index} is out of range: the env has {count} actions (0..{})",
-                count - 1
-            ),
-            BatchError::Action { copy, cause } => write!(f, "environment {copy}: {cause}"),
-            BatchError::Env { copy, cause } => write!(f, "environment {copy}: {cause}"),
-            BatchError::NeedsReset => f.write_str("reset the vector environment before the first step"),
-        }
-    }
+    /// The thread pool could not be built.
+    #[error("cannot start {threads} threads: {message}")]
+    Threads {
+        /// The threads asked for.
+        threads: usize,
+        /// The pool's error.
+        message: String,
+    },
+    /// Zero threads were asked for.
+    #[error("num_threads must be at least 1")]
+    NoThreads,
 }
 
 /// One call's results, one entry per copy (observations row by row).
@@ -214,23 +212,30 @@ impl BatchSim {
     /// `n` copies of `domain` in `variant`, each truncated after `limit` decisions (`None`: only
     /// the simulator's own limit), stepped on `threads` threads (1: the caller's). No episode
     /// runs until [`BatchSim::reset`].
-    pub fn new(domain: Domain, variant: Variant, n: usize, limit: Option<u32>, threads: usize) -> Result<Self, String> {
+    pub fn new(
+        domain: Domain,
+        variant: Variant,
+        n: usize,
+        limit: Option<u32>,
+        threads: usize,
+    ) -> Result<Self, BatchError> {
+        let spec = EnvSpec::new(domain, variant);
         let copies: Vec<Instance> = (0..n)
             .map(|i| {
-                let env = build_live_env(domain, variant, i as u64);
+                let env = spec.live(i as u64);
                 let action = ParamAction::new(0, Vec::with_capacity(env.action_space().max_param_dim()));
                 Instance { env, action, steps: 0, ended: false }
             })
             .collect();
         let first = copies.first().map(|c| &c.env);
         let pool = match threads {
-            0 => return Err("num_threads must be at least 1".into()),
+            0 => return Err(BatchError::NoThreads),
             1 => None,
             _ => Some(
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(threads)
                     .build()
-                    .map_err(|e| format!("thread pool: {e}"))?,
+                    .map_err(|e| BatchError::Threads { threads, message: e.to_string() })?,
             ),
         };
         Ok(Self {
@@ -257,6 +262,11 @@ impl BatchSim {
     /// The domain.
     pub fn domain(&self) -> Domain {
         self.domain
+    }
+
+    /// The copies' action space (`None` for an empty batch).
+    pub fn action_space(&self) -> Option<&ParamActionSpace> {
+        self.copies.first().map(|c| c.env.action_space())
     }
 
     /// The longest parameter vector of any action.
@@ -388,7 +398,7 @@ mod tests {
         let params = compact(&[&[20.0], &[300.0], &[5.0]]);
         let out = batch.step(&[0, 1, 0], &BatchParams::Compact(params.view())).unwrap();
         for (i, (index, x)) in [(0, 20.0), (1, 300.0), (0, 5.0)].into_iter().enumerate() {
-            let mut single = build_live_env(Domain::Platform, Variant::GymPort, 0);
+            let mut single = EnvSpec::new(Domain::Platform, Variant::GymPort).live(0);
             let obs0: Vec<f32> = single.reset(Some(10 + i as u64)).iter().map(|&v| v as f32).collect();
             assert_eq!(&first[i * 9..(i + 1) * 9], obs0.as_slice());
             let step = single.step(&ParamAction::new(index, vec![x])).unwrap();
@@ -441,7 +451,10 @@ mod tests {
         assert!(err.to_string().starts_with("environment 1: parameter 0 of action 0 (run) is NaN"), "{err}");
         let fine = compact(&[&[10.0], &[10.0]]);
         let err = batch.step(&[0, 3], &BatchParams::Compact(fine.view())).unwrap_err();
-        assert_eq!(err.to_string(), "environment 1: action index 3 is out of range: the env has 3 actions (0..2)");
+        assert_eq!(
+            err.to_string(),
+            "environment 1: unknown action index 3: the action space has 3 actions (indices 0 to 2)"
+        );
         let err = batch.step(&[0, -1], &BatchParams::Compact(fine.view())).unwrap_err();
         assert!(matches!(err, BatchError::Index { copy: 1, index: -1, count: 3 }), "{err}");
         assert_eq!(batch.state(0).unwrap(), state0.as_slice(), "copy 0 did not move");
@@ -473,6 +486,6 @@ mod tests {
             all
         };
         assert_eq!(run(1), run(3));
-        assert!(BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 0).is_err());
+        assert!(matches!(BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 0), Err(BatchError::NoThreads)));
     }
 }

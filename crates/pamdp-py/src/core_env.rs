@@ -1,17 +1,18 @@
 //! `pamdp._core.CoreEnv`: one simulator as Python sees it. The Gymnasium classes in
 //! `python/pamdp/envs.py` hold one and add the spaces, seeding and action parsing.
 
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 use pamdp_core::{BoxSpace, ParamAction};
-use pamdp_domains::{Domain, Variant};
+use pamdp_domains::{Domain, NoiseSource, Variant};
 use pamdp_render::FrameRenderer;
 
+use crate::actions::read_action;
 use crate::errors::{env_error, render_error};
-use crate::simulator::{ReplayDraws, Simulator};
+use crate::simulator::Simulator;
 
 /// What `CoreEnv.step` returns: `(obs, reward, terminated, truncated, frames, executed)`.
 type StepTuple<'py> = (Bound<'py, PyArray1<f32>>, f64, bool, bool, u32, Bound<'py, PyArray1<f64>>);
@@ -43,13 +44,13 @@ impl CoreEnv {
     /// The domain's name.
     #[getter]
     fn domain(&self) -> &'static str {
-        self.sim.domain().as_str()
+        self.sim.spec().domain.as_str()
     }
 
     /// The variant's name.
     #[getter]
     fn variant(&self) -> &'static str {
-        self.sim.variant().as_str()
+        self.sim.spec().variant.as_str()
     }
 
     /// The discrete actions' names, in index order.
@@ -99,24 +100,17 @@ impl CoreEnv {
         state: Vec<f64>,
         noise: Option<Vec<Vec<f64>>>,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let draws = noise.map_or(ReplayDraws::Zero, ReplayDraws::Recorded);
+        let draws = noise.map_or(NoiseSource::Zero, NoiseSource::Recorded);
         self.sim.reset_to_state(&state, draws).map(|obs| float32(py, obs)).map_err(env_error)
     }
 
-    /// Carries out the discrete action `index` with `params`; returns `(obs, reward,
-    /// terminated, truncated, frames, executed_params)`, the executed parameters padded with
-    /// zeros to the longest action's dimension (so that vector environments can stack them).
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        index: usize,
-        params: PyArrayLike1<'py, f64, AllowTypeChange>,
-    ) -> PyResult<StepTuple<'py>> {
-        let params = params.as_array();
-        match params.as_slice() {
-            Some(values) => self.action.set(index, values),
-            None => self.action.set(index, &params.to_vec()),
-        }
+    /// Carries out `action`, a pair `(index, params)` with `params` the chosen action's
+    /// parameters or one parameter vector per action (the `Tuple` space's layout); returns
+    /// `(obs, reward, terminated, truncated, frames, executed_params)`, the executed parameters
+    /// padded with zeros to the longest action's dimension (so that vector environments can stack
+    /// them).
+    fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<StepTuple<'py>> {
+        read_action(action, self.sim.env().action_space(), &mut self.action)?;
         let width = self.sim.env().action_space().max_param_dim();
         let step = self.sim.step(&self.action).map_err(env_error)?;
         let mut executed = vec![0.0; width.max(step.executed.len())];
@@ -137,7 +131,7 @@ impl CoreEnv {
 
     /// The current state drawn as packed RGB bytes, `height × width × 3`, rows from the top.
     fn render<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let domain = self.sim.domain();
+        let domain = self.sim.spec().domain;
         let pixels = self.renderer.rgb_array(domain, self.sim.env().state()).map_err(render_error)?;
         Ok(PyBytes::new(py, pixels))
     }

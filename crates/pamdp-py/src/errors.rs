@@ -1,11 +1,17 @@
-//! The Python exceptions the core raises, and how Rust errors map onto them.
+//! The Python exceptions the core raises, and how Rust errors map onto them. A message carries
+//! the whole chain of causes (`training episode 7: the Sarsa(λ) update failed: the TD error δ =
+//! NaN is not finite`).
+
+use std::error::Error as StdError;
+use std::io;
+use std::path::Path;
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 
-use pamdp_core::EnvError;
-use pamdp_linear::{AgentFileError as FileError, LearnError};
+use pamdp_agents::{AgentFileError as FileError, PresetError};
+use pamdp_core::{EnvError, EvalError, LearnError};
 use pamdp_render::RenderError;
 
 create_exception!(
@@ -34,15 +40,28 @@ create_exception!(
     "Training could not go on: a non-finite TD error or gradient, a failed eNAC solve, an environment error."
 );
 
+/// `err`'s message followed by its causes', each after `: `.
+pub fn chain(err: &dyn StdError) -> String {
+    let mut message = err.to_string();
+    let mut source = err.source();
+    while let Some(cause) = source {
+        message.push_str(": ");
+        message.push_str(&cause.to_string());
+        source = cause.source();
+    }
+    message
+}
+
 /// The Python exception for an environment error: bad actions and states are `ValueError`s.
 pub fn env_error(err: EnvError) -> PyErr {
-    let message = err.to_string();
+    let message = chain(&err);
     match err {
         EnvError::NeedsReset => ResetNeeded::new_err(message),
         EnvError::Noise(_) => ReplayMismatch::new_err(message),
         EnvError::Action(_) | EnvError::StateLength { .. } | EnvError::InvalidState { .. } => {
             PyValueError::new_err(message)
         }
+        EnvError::NoiseNotRestorable { .. } => Error::new_err(message),
     }
 }
 
@@ -50,9 +69,9 @@ pub fn env_error(err: EnvError) -> PyErr {
 /// `ValueError`, a file that could not be written an `OSError`, anything else a [`Error`].
 pub fn render_error(err: RenderError) -> PyErr {
     match err {
-        RenderError::Io { path, cause } => os_error(&path.display().to_string(), &cause),
-        RenderError::Size { .. } => PyValueError::new_err(err.to_string()),
-        other => Error::new_err(other.to_string()),
+        RenderError::Io { path, cause } => os_error(&path, &cause),
+        RenderError::Size { .. } | RenderError::Mismatch(_) => PyValueError::new_err(chain(&err)),
+        other => Error::new_err(chain(&other)),
     }
 }
 
@@ -61,38 +80,50 @@ pub fn render_error(err: RenderError) -> PyErr {
 /// their `filename`; a file that is not a usable agent file is an [`AgentFileError`].
 pub fn agent_file_error(err: FileError) -> PyErr {
     match err {
-        FileError::Io { path, cause } => os_error(&path.display().to_string(), &cause),
-        other => AgentFileError::new_err(other.to_string()),
+        FileError::Io { path, cause } => os_error(&path, &cause),
+        other => AgentFileError::new_err(chain(&other)),
     }
 }
 
 /// An `OSError` (or its subclass for the error number, as Python's own `open` raises) for `path`.
-fn os_error(path: &str, cause: &std::io::Error) -> PyErr {
-    let text = cause.to_string();
+pub fn os_error(path: &Path, cause: &io::Error) -> PyErr {
+    let (path, text) = (path.display().to_string(), cause.to_string());
     match cause.raw_os_error() {
         Some(code) => {
             let strerror = text.strip_suffix(&format!(" (os error {code})")).unwrap_or(&text).to_owned();
-            if cause.kind() == std::io::ErrorKind::NotFound {
-                PyFileNotFoundError::new_err((code, strerror, path.to_owned()))
+            if cause.kind() == io::ErrorKind::NotFound {
+                PyFileNotFoundError::new_err((code, strerror, path))
             } else {
-                PyOSError::new_err((code, strerror, path.to_owned()))
+                PyOSError::new_err((code, strerror, path))
             }
         }
-        None if cause.kind() == std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(format!("{path}: {text}")),
+        None if cause.kind() == io::ErrorKind::NotFound => PyFileNotFoundError::new_err(format!("{path}: {text}")),
         None => PyOSError::new_err(format!("{path}: {text}")),
     }
 }
 
-/// The Python exception for a training run that failed: invalid parameters or budgets are
-/// `ValueError`s, a failure during the run is a [`TrainingError`].
+/// The Python exception for a training run that failed: invalid parameters or an environment
+/// that does not fit are `ValueError`s, a failure during the run is a [`TrainingError`].
 pub fn learn_error(err: LearnError) -> PyErr {
-    let message = err.to_string();
+    let message = chain(&err);
     match err {
-        LearnError::Param(_) | LearnError::ObservationLength { .. } => PyValueError::new_err(message),
-        LearnError::Env { .. } | LearnError::NonFinite { .. } | LearnError::LeastSquares { .. } => {
-            TrainingError::new_err(message)
-        }
+        LearnError::Param(_) | LearnError::Mismatch(_) => PyValueError::new_err(message),
+        LearnError::Env { .. } | LearnError::Update { .. } => TrainingError::new_err(message),
     }
+}
+
+/// The Python exception for a failed greedy evaluation.
+pub fn eval_error(err: EvalError) -> PyErr {
+    let message = chain(&err);
+    match err {
+        EvalError::Mismatch(_) => PyValueError::new_err(message),
+        EvalError::Env { .. } | EvalError::Observation { .. } => TrainingError::new_err(message),
+    }
+}
+
+/// A preset that cannot be used is a `ValueError`.
+pub fn preset_error(err: PresetError) -> PyErr {
+    PyValueError::new_err(chain(&err))
 }
 
 /// A `ValueError` carrying `err`'s message.

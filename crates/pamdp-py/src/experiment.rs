@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
 use numpy::IntoPyArray;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -17,7 +17,9 @@ use pamdp_experiment::{
     default_jobs, run_experiment as run,
 };
 
-use crate::errors::Error;
+use pamdp_agents::csv_table::CsvError;
+
+use crate::errors::{Error, chain, os_error};
 
 /// How often the waiting thread looks for Ctrl-C.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
@@ -136,13 +138,16 @@ fn run_watching_signals(
 }
 
 fn experiment_error(err: ExperimentError) -> PyErr {
-    let message = err.to_string();
-    match err {
-        ExperimentError::Io { cause, .. } if cause.kind() == std::io::ErrorKind::NotFound => {
-            PyFileNotFoundError::new_err(message)
+    let message = chain(&err);
+    let file = match &err {
+        ExperimentError::File(e) | ExperimentError::Csv(CsvError::File(e)) => Some(e),
+        _ => None,
+    };
+    match (file, &err) {
+        (Some(e), _) => os_error(&e.path, &e.cause),
+        (None, ExperimentError::Config { .. } | ExperimentError::Param(_) | ExperimentError::Preset(_)) => {
+            PyValueError::new_err(message)
         }
-        ExperimentError::Io { .. } => PyOSError::new_err(message),
-        ExperimentError::Config { .. } | ExperimentError::Param(_) => PyValueError::new_err(message),
         _ => Error::new_err(message),
     }
 }

@@ -2,13 +2,15 @@
 //!
 //! Built by maturin into `pamdp._core`: [`core_env::CoreEnv`], a Goal or Platform environment
 //! with seeded, zero or recorded noise and RGB rendering; [`vector::CoreVecEnv`], N copies
-//! stepped in one call ([`batch`] holds its logic); [`agent::CoreAgent`], one of the paper's
-//! learners, trained and queried from Python; [`experiment::run_experiment`], `pamdp run`
-//! from Python; and the exceptions of [`errors`].
+//! stepped in one call ([`batch`] holds its logic); [`actions`], the one reader of Python actions
+//! for both; [`agent::CoreAgent`], a training session of any learner, trained and queried from
+//! Python; [`experiment::run_experiment`], `pamdp run` from Python; and the exceptions of
+//! [`errors`].
 //! The Gymnasium environments and the stable-baselines3-style agents themselves are pure
 //! Python (`python/pamdp/envs.py`, `python/pamdp/agents.py`), because a `#[pyclass]` cannot
 //! subclass `gymnasium.Env`.
 
+pub mod actions;
 pub mod agent;
 pub mod batch;
 pub mod core_env;

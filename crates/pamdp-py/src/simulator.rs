@@ -1,49 +1,30 @@
 //! The simulator behind one Python environment: a live, seeded environment, and — while a
 //! replayed episode runs — a second one started from a given state with given noise.
 
-use pamdp_core::{Env, EnvError, LiveNoise, Noise, ParamAction, ReplayNoise, Step, ZeroNoise};
-use pamdp_domains::goal::{GoalEnv, GoalParams, GoalState};
-use pamdp_domains::platform::{PlatformEnv, PlatformParams, PlatformState};
-use pamdp_domains::{Domain, Variant};
-
-/// An environment that may be shared with Python threads.
-pub type BoxedEnv = Box<dyn Env + Send + Sync>;
-
-/// The noise a replayed episode runs with (`golden-format.md`'s two noise modes).
-#[derive(Debug, Clone, PartialEq)]
-pub enum ReplayDraws {
-    /// Noise-free dynamics: every uniform draw is 0.5, every normal draw 0.
-    Zero,
-    /// The recorded unit draws, one list per step, consumed in order and checked per step.
-    Recorded(Vec<Vec<f64>>),
-}
+use pamdp_core::{Env, EnvError, ParamAction, Step};
+use pamdp_domains::{BoxedEnv, Domain, EnvSpec, NoiseSource, Variant};
 
 /// A live environment plus an optional replayed episode that temporarily takes its place.
 ///
 /// `reset` always returns to the live environment and continues (or reseeds) its random
 /// stream; a replayed episode never consumes the live stream.
 pub struct Simulator {
-    domain: Domain,
+    spec: EnvSpec,
     live: BoxedEnv,
     replayed: Option<BoxedEnv>,
-    variant: Variant,
 }
 
 impl Simulator {
-    /// A simulator of `domain` in `variant` whose live noise starts from `seed`. No episode
-    /// runs until a reset.
+    /// A simulator of `domain` in `variant` (with the domain's default step limit) whose live
+    /// noise starts from `seed`. No episode runs until a reset.
     pub fn new(domain: Domain, variant: Variant, seed: u64) -> Self {
-        Self { domain, live: build_live_env(domain, variant, seed), replayed: None, variant }
+        let spec = EnvSpec::new(domain, variant);
+        Self { spec, live: spec.live(seed), replayed: None }
     }
 
-    /// The domain.
-    pub fn domain(&self) -> Domain {
-        self.domain
-    }
-
-    /// The variant.
-    pub fn variant(&self) -> Variant {
-        self.variant
+    /// The environment's description.
+    pub fn spec(&self) -> EnvSpec {
+        self.spec
     }
 
     /// The environment now answering calls (the replayed one while it exists).
@@ -61,12 +42,9 @@ impl Simulator {
     }
 
     /// Starts an episode at decision 0 from the raw `state` (the golden files' layout) with
-    /// the noise `draws`; it runs until the next `reset`.
-    pub fn reset_to_state(&mut self, state: &[f64], draws: ReplayDraws) -> Result<&[f64], EnvError> {
-        let env = match draws {
-            ReplayDraws::Zero => start_from(self.domain, self.variant, ZeroNoise, state)?,
-            ReplayDraws::Recorded(steps) => start_from(self.domain, self.variant, ReplayNoise::new(steps), state)?,
-        };
+    /// the noise `noise` (zero or recorded); it runs until the next `reset`.
+    pub fn reset_to_state(&mut self, state: &[f64], noise: NoiseSource) -> Result<&[f64], EnvError> {
+        let env = self.spec.build_at(noise, state, 0)?;
         Ok(self.replayed.insert(env).observation())
     }
 
@@ -75,40 +53,6 @@ impl Simulator {
         match &mut self.replayed {
             Some(env) => env.step(action),
             None => self.live.step(action),
-        }
-    }
-}
-
-/// A fresh environment of `domain` and `variant` with live noise seeded by `seed`.
-pub fn build_live_env(domain: Domain, variant: Variant, seed: u64) -> BoxedEnv {
-    build_env(domain, variant, LiveNoise::new(seed))
-}
-
-/// A fresh environment of `domain` and `variant` drawing from `noise`.
-fn build_env<N: Noise + Send + Sync + 'static>(domain: Domain, variant: Variant, noise: N) -> BoxedEnv {
-    match domain {
-        Domain::Goal => Box::new(GoalEnv::new(GoalParams::for_variant(variant), noise)),
-        Domain::Platform => Box::new(PlatformEnv::new(PlatformParams::for_variant(variant), noise)),
-    }
-}
-
-/// A fresh environment drawing from `noise`, with an episode started from the raw `state`.
-fn start_from<N: Noise + Send + Sync + 'static>(
-    domain: Domain,
-    variant: Variant,
-    noise: N,
-    state: &[f64],
-) -> Result<BoxedEnv, EnvError> {
-    match domain {
-        Domain::Goal => {
-            let mut env = GoalEnv::new(GoalParams::for_variant(variant), noise);
-            env.reset_to(GoalState::from_raw(state, 0)?)?;
-            Ok(Box::new(env))
-        }
-        Domain::Platform => {
-            let mut env = PlatformEnv::new(PlatformParams::for_variant(variant), noise);
-            env.reset_to(PlatformState::from_raw(state)?)?;
-            Ok(Box::new(env))
         }
     }
 }
@@ -143,7 +87,7 @@ mod tests {
 
         let mut sim = Simulator::new(Domain::Platform, Variant::GymPort, 1);
         sim.reset(Some(5));
-        sim.reset_to_state(&PLATFORM_START, ReplayDraws::Zero).unwrap();
+        sim.reset_to_state(&PLATFORM_START, NoiseSource::Zero).unwrap();
         first_step(&mut sim, &action);
         sim.reset(None);
         assert_eq!(first_step(&mut sim, &action), expected);
@@ -152,7 +96,7 @@ mod tests {
     #[test]
     fn zero_noise_replay_reproduces_the_documented_platform_step() {
         let mut sim = Simulator::new(Domain::Platform, Variant::GymPort, 0);
-        sim.reset_to_state(&PLATFORM_START, ReplayDraws::Zero).unwrap();
+        sim.reset_to_state(&PLATFORM_START, NoiseSource::Zero).unwrap();
         let step = sim.step(&ParamAction::new(0, vec![30.0])).unwrap();
         assert_eq!((step.frames, step.reward), (20, 0.06520289855072464));
     }
@@ -160,7 +104,7 @@ mod tests {
     #[test]
     fn recorded_noise_that_does_not_fit_the_step_is_an_error() {
         let mut sim = Simulator::new(Domain::Platform, Variant::GymPort, 0);
-        sim.reset_to_state(&PLATFORM_START, ReplayDraws::Recorded(vec![vec![0.1]])).unwrap();
+        sim.reset_to_state(&PLATFORM_START, NoiseSource::Recorded(vec![vec![0.1]])).unwrap();
         let err = sim.step(&ParamAction::new(0, vec![30.0])).unwrap_err();
         assert!(matches!(err, EnvError::Noise(_)), "{err}");
     }
@@ -168,6 +112,6 @@ mod tests {
     #[test]
     fn a_state_of_the_wrong_length_is_refused() {
         let mut sim = Simulator::new(Domain::Goal, Variant::Original, 0);
-        assert!(matches!(sim.reset_to_state(&[0.0; 3], ReplayDraws::Zero), Err(EnvError::StateLength { .. })));
+        assert!(matches!(sim.reset_to_state(&[0.0; 3], NoiseSource::Zero), Err(EnvError::StateLength { .. })));
     }
 }

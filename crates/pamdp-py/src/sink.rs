@@ -1,6 +1,7 @@
-//! What Python sees of a training run: the callback after every episode, Ctrl-C while training
-//! runs with the GIL released, and the episode records as numpy columns.
+//! What Python sees of a training run: the callback after every episode, a progress line,
+//! Ctrl-C while training runs with the GIL released, and the episode records as numpy columns.
 
+use std::io::Write;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
@@ -8,29 +9,31 @@ use numpy::{Element, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use pamdp_linear::{EpisodeRecord, Phase};
-
-/// The phases in the order of their codes in the `phase` column.
-const PHASES: [Phase; 4] = [Phase::Init, Phase::Enac, Phase::Relearn, Phase::Sarsa];
+use pamdp_core::EpisodeRecord;
 
 /// The sink of a training run started from Python: calls the callback (if any) after every
-/// episode and checks for pending signals (Ctrl-C) every so often. The first error, the
-/// callback's or a signal handler's, stops training and is kept for [`PySink::finish`].
+/// episode, shows progress if asked, and checks for pending signals (Ctrl-C) every so often. The
+/// first error, the callback's or a signal handler's, stops training and is kept for
+/// [`PySink::finish`].
 pub struct PySink {
     callback: Option<Py<PyAny>>,
-    first_episode: u64,
+    progress: Option<ProgressLine>,
     signals: SignalPoll,
     error: Option<PyErr>,
 }
 
 impl PySink {
-    /// A sink calling `callback(record)`; records number episodes from `first_episode`.
-    pub fn new(callback: Option<Py<PyAny>>, first_episode: u64) -> Self {
-        Self { callback, first_episode, signals: SignalPoll::new(), error: None }
+    /// A sink calling `callback(record)`, with a progress line towards `episodes` if `progress`.
+    pub fn new(callback: Option<Py<PyAny>>, progress: bool, episodes: u64) -> Self {
+        let progress = progress.then(|| ProgressLine { total: episodes, done: 0, last: Instant::now() });
+        Self { callback, progress, signals: SignalPoll::new(), error: None }
     }
 
     /// The trainer's sink: whether training goes on after `record`.
     pub fn after_episode(&mut self, record: &EpisodeRecord) -> ControlFlow<()> {
+        if let Some(progress) = &mut self.progress {
+            progress.tick();
+        }
         match self.goes_on(record) {
             Ok(true) => ControlFlow::Continue(()),
             Ok(false) => ControlFlow::Break(()),
@@ -45,9 +48,8 @@ impl PySink {
     /// pending signals' handlers.
     fn goes_on(&mut self, record: &EpisodeRecord) -> PyResult<bool> {
         if let Some(callback) = &self.callback {
-            let first = self.first_episode;
             let answer = Python::attach(|py| -> PyResult<bool> {
-                let answer = callback.bind(py).call1((record_dict(py, record, first)?,))?;
+                let answer = callback.bind(py).call1((record_dict(py, record)?,))?;
                 Ok(answer.is_none() || answer.is_truthy()?)
             })?;
             if !answer {
@@ -60,7 +62,40 @@ impl PySink {
 
     /// The error that stopped training, if one did.
     pub fn finish(self) -> PyResult<()> {
+        if let Some(progress) = &self.progress {
+            progress.end();
+        }
         self.error.map_or(Ok(()), Err)
+    }
+}
+
+/// `done/total episodes` on standard error, rewritten in place about four times a second.
+struct ProgressLine {
+    total: u64,
+    done: u64,
+    last: Instant,
+}
+
+impl ProgressLine {
+    fn tick(&mut self) {
+        self.done += 1;
+        if self.last.elapsed() >= Duration::from_millis(250) {
+            self.last = Instant::now();
+            self.show();
+        }
+    }
+
+    fn show(&self) {
+        let percent = 100.0 * self.done as f64 / self.total.max(1) as f64;
+        let mut err = std::io::stderr().lock();
+        // A progress line that cannot be written is not worth stopping training for.
+        let _ = write!(err, "\r{}/{} episodes ({percent:.0} %)", self.done, self.total);
+        let _ = err.flush();
+    }
+
+    fn end(&self) {
+        self.show();
+        let _ = writeln!(std::io::stderr().lock());
     }
 }
 
@@ -96,16 +131,15 @@ impl SignalPoll {
     }
 }
 
-/// The episode number of `record` over the agent's whole training.
-fn episode_number(first_episode: u64, record: &EpisodeRecord) -> i64 {
-    i64::try_from(first_episode + record.episode).unwrap_or(i64::MAX)
+fn episode_number(record: &EpisodeRecord) -> i64 {
+    i64::try_from(record.episode).unwrap_or(i64::MAX)
 }
 
 /// One record as the callback receives it: the keys of the columns, Python scalars.
-fn record_dict<'py>(py: Python<'py>, record: &EpisodeRecord, first_episode: u64) -> PyResult<Bound<'py, PyDict>> {
+fn record_dict<'py>(py: Python<'py>, record: &EpisodeRecord) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
-    dict.set_item("episode", episode_number(first_episode, record))?;
-    dict.set_item("phase", record.phase.as_str())?;
+    dict.set_item("episode", episode_number(record))?;
+    dict.set_item("phase", record.phase)?;
     dict.set_item("return", record.ret)?;
     dict.set_item("success", record.success)?;
     dict.set_item("decisions", record.decisions)?;
@@ -113,16 +147,16 @@ fn record_dict<'py>(py: Python<'py>, record: &EpisodeRecord, first_episode: u64)
     Ok(dict)
 }
 
-/// The records as numpy columns: `episode` (int64, from `first_episode`), `phase` (str),
-/// `return` (float64), `success` (bool), `decisions` and `frames` (int64).
+/// The records as numpy columns: `episode` (int64), `phase` (str, one of `phases`), `return`
+/// (float64), `success` (bool), `decisions` and `frames` (int64).
 pub fn records_to_columns<'py>(
     py: Python<'py>,
     records: &[EpisodeRecord],
-    first_episode: u64,
+    phases: &[&'static str],
 ) -> PyResult<Bound<'py, PyDict>> {
     let columns = PyDict::new(py);
-    columns.set_item("episode", column(py, records, |r| episode_number(first_episode, r)))?;
-    columns.set_item("phase", phase_column(py, records)?)?;
+    columns.set_item("episode", column(py, records, episode_number))?;
+    columns.set_item("phase", phase_column(py, records, phases)?)?;
     columns.set_item("return", column(py, records, |r| r.ret))?;
     columns.set_item("success", column(py, records, |r| r.success))?;
     columns.set_item("decisions", column(py, records, |r| i64::from(r.decisions)))?;
@@ -138,15 +172,19 @@ fn column<'py, T: Element>(
     PyArray1::from_iter(py, records.iter().map(value))
 }
 
-/// The phases as a numpy array of str: the phase names indexed by one code per record.
-fn phase_column<'py>(py: Python<'py>, records: &[EpisodeRecord]) -> PyResult<Bound<'py, PyAny>> {
-    let names = py.import("numpy")?.call_method1("array", (PHASES.map(Phase::as_str),))?;
-    names.get_item(column(py, records, |r| phase_code(r.phase)))
+/// The phases as a numpy array of str: the learner's phase labels indexed by one code per record.
+fn phase_column<'py>(
+    py: Python<'py>,
+    records: &[EpisodeRecord],
+    phases: &[&'static str],
+) -> PyResult<Bound<'py, PyAny>> {
+    let names = py.import("numpy")?.call_method1("array", (phases.to_vec(),))?;
+    names.get_item(column(py, records, |r| phase_code(phases, r.phase)))
 }
 
-/// The position of `phase` in [`PHASES`].
-fn phase_code(phase: Phase) -> u8 {
-    PHASES.iter().position(|&p| p == phase).map_or(u8::MAX, |code| code as u8)
+/// The position of `phase` among `phases` (the learner reports only its own labels).
+fn phase_code(phases: &[&'static str], phase: &str) -> u8 {
+    phases.iter().position(|&p| p == phase).map_or(u8::MAX, |code| u8::try_from(code).unwrap_or(u8::MAX))
 }
 
 #[cfg(test)]
@@ -154,9 +192,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_phase_code_indexes_its_phase() {
-        for phase in PHASES {
-            assert_eq!(PHASES[usize::from(phase_code(phase))], phase);
+    fn every_phase_of_every_family_has_a_code() {
+        for family in pamdp_agents::registry::families() {
+            let phases = family.phases();
+            assert!(phases.len() < usize::from(u8::MAX), "{}", family.name());
+            for (i, phase) in phases.iter().enumerate() {
+                assert_eq!(usize::from(phase_code(phases, phase)), i, "{} {phase}", family.name());
+            }
         }
     }
 }

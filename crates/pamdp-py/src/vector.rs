@@ -2,7 +2,7 @@
 //! Gymnasium vector environment in `python/pamdp/vector.py` holds one.
 
 use numpy::ndarray::Array2;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
@@ -10,6 +10,7 @@ use pyo3::types::PyBytes;
 use pamdp_domains::{Domain, Variant};
 use pamdp_render::FrameRenderer;
 
+use crate::actions::read_batch;
 use crate::batch::{BatchError, BatchParams, BatchSim, BatchStep};
 use crate::errors::{ResetNeeded, render_error};
 
@@ -56,8 +57,7 @@ impl CoreVecEnv {
             return Err(PyValueError::new_err("max_episode_steps must be at least 1 (or None)"));
         }
         Ok(Self {
-            batch: BatchSim::new(domain, variant, num_envs, max_episode_steps, num_threads)
-                .map_err(PyValueError::new_err)?,
+            batch: BatchSim::new(domain, variant, num_envs, max_episode_steps, num_threads).map_err(batch_error)?,
             renderer: FrameRenderer::for_domain(domain),
         })
     }
@@ -76,27 +76,23 @@ impl CoreVecEnv {
     }
 
     /// One decision in every copy (next-step autoreset: a copy whose episode ended in the
-    /// previous call is reset instead, and its action ignored). `indices` has one integer per
-    /// copy; `params` is either one `(num_envs, d_a)` array per action (the batched `Tuple`
-    /// layout) or a single `(num_envs, max_d)` array. Returns `(obs, rewards, terminated,
+    /// previous call is reset instead, and its action ignored). `actions` is `(indices, params)`
+    /// with one integer per copy and `params` either one `(num_envs, d_a)` array per action (the
+    /// batched `Tuple` layout) or a single `(num_envs, max_d)` array, or `num_envs` pairs
+    /// `(index, params)` (the batched `OneOf` layout). Returns `(obs, rewards, terminated,
     /// truncated, frames, executed, was_reset, success, labels)`: `executed` the parameters as
     /// executed, `(num_envs, max_d)` padded with zeros; `labels` naming the outcome of each copy
     /// whose episode ended, in copy order; `success` true where it was the task's. The GIL is
     /// released while the copies step.
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        indices: PyArrayLike1<'py, i64, AllowTypeChange>,
-        params: Vec<PyArrayLike2<'py, f64, AllowTypeChange>>,
-    ) -> PyResult<VecStepTuple<'py>> {
-        let indices = indices.as_array().to_vec();
-        let views: Vec<_> = params.iter().map(|p| p.as_array()).collect();
-        let layout = match views.len() {
-            1 => BatchParams::Compact(views[0].view()),
-            _ => BatchParams::PerAction(views.iter().map(|v| v.view()).collect()),
+    fn step<'py>(&mut self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<VecStepTuple<'py>> {
+        let Some(space) = self.batch.action_space() else { return Err(PyValueError::new_err("no environments")) };
+        let read = read_batch(actions, self.batch.len(), space)?;
+        let layout = match read.params.as_slice() {
+            [compact] => BatchParams::Compact(compact.view()),
+            arrays => BatchParams::PerAction(arrays.iter().map(|a| a.view()).collect()),
         };
         let batch = &mut self.batch;
-        let out = py.detach(|| batch.step(&indices, &layout)).map_err(batch_error)?;
+        let out = py.detach(|| batch.step(&read.indices, &layout)).map_err(batch_error)?;
         step_tuple(py, out, self.batch.obs_dim(), self.batch.max_param_dim())
     }
 
@@ -146,8 +142,6 @@ fn batch_error(err: BatchError) -> PyErr {
     let message = err.to_string();
     match err {
         BatchError::NeedsReset => ResetNeeded::new_err(message),
-        BatchError::Shape(_) | BatchError::Index { .. } | BatchError::Action { .. } | BatchError::Env { .. } => {
-            PyValueError::new_err(message)
-        }
+        _ => PyValueError::new_err(message),
     }
 }

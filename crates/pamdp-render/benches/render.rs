@@ -5,16 +5,16 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pamdp_core::ParamAction;
-use pamdp_domains::{Domain, Variant};
+use pamdp_domains::{Domain, EnvSpec, Variant};
 use pamdp_render::{FrameRenderer, RecordingEnv, Trajectory, record_episode, write_gif};
 
 /// An episode of `domain` cut to its first 200 frames (repeated decisions, seed 7).
 fn episode_of_200_frames(domain: Domain) -> Trajectory {
-    let mut env = RecordingEnv::from_seed(domain, Variant::GymPort, Some(200), 7);
+    let mut env = RecordingEnv::live(EnvSpec::new(domain, Variant::GymPort), 7);
     let mut t =
-        Trajectory { frames: Vec::new(), ..record_episode(&mut env, Some(7), |_| first_action(domain)).unwrap() };
+        Trajectory { frames: Vec::new(), ..record_episode(&mut env, Some(7), |_| Ok(first_action(domain))).unwrap() };
     while t.frame_count() < 200 {
-        let more = record_episode(&mut env, None, |_| first_action(domain)).unwrap();
+        let more = record_episode(&mut env, None, |_| Ok(first_action(domain))).unwrap();
         t.decisions.extend(more.decisions);
         t.frames.extend(more.frames);
     }

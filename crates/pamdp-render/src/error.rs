@@ -2,15 +2,17 @@
 
 use std::path::PathBuf;
 
-use pamdp_core::EnvError;
+use pamdp_core::{EnvError, EnvMismatch, ObservationError};
 use pamdp_domains::Domain;
+
+use crate::paint::PaintError;
 
 /// Why recording or rendering failed. Errors about a file name it.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     /// The bundled font could not be registered with plotters.
-    #[error("the bundled DejaVu Sans font could not be loaded")]
-    Font,
+    #[error(transparent)]
+    Font(#[from] pamdp_font::FontError),
     /// A file or directory could not be written.
     #[error("cannot write {path}: {cause}")]
     Io {
@@ -19,13 +21,13 @@ pub enum RenderError {
         /// Why.
         cause: std::io::Error,
     },
-    /// Drawing failed (the message is the backend's).
-    #[error("cannot draw {target}: {message}")]
+    /// Drawing failed.
+    #[error("cannot draw {target}: {cause}")]
     Draw {
         /// The file or buffer being drawn.
         target: String,
-        /// Why.
-        message: String,
+        /// The backend's error.
+        cause: PaintError,
     },
     /// The GIF encoder failed.
     #[error("cannot encode the GIF {path}: {message}")]
@@ -63,6 +65,17 @@ pub enum RenderError {
         /// Why.
         cause: EnvError,
     },
+    /// The policy cannot act in the environment.
+    #[error(transparent)]
+    Mismatch(EnvMismatch),
+    /// The policy refused an observation.
+    #[error("step {step}: {cause}")]
+    Policy {
+        /// The step.
+        step: usize,
+        /// Why.
+        cause: ObservationError,
+    },
     /// The trajectory holds no frame.
     #[error("the trajectory is empty")]
     Empty,
@@ -70,8 +83,8 @@ pub enum RenderError {
 
 impl RenderError {
     /// A [`RenderError::Draw`] for `target` from any displayable backend error.
-    pub(crate) fn draw(target: impl Into<String>, err: impl std::fmt::Display) -> Self {
-        RenderError::Draw { target: target.into(), message: err.to_string() }
+    pub(crate) fn draw(target: impl Into<String>, cause: PaintError) -> Self {
+        RenderError::Draw { target: target.into(), cause }
     }
 
     /// A [`RenderError::Io`] for `path`.

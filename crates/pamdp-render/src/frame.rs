@@ -6,12 +6,12 @@ use plotters::prelude::{BitMapBackend, IntoDrawingArea};
 use pamdp_domains::Domain;
 
 use crate::error::RenderError;
-use crate::font::ensure_font_registered;
 use crate::goal::{self, GoalPositions};
-use crate::paint::Painter;
+use crate::paint::{PaintError, Painter};
 use crate::platform::{self, PlatformPositions};
 use crate::trajectory::state_dim;
 use crate::view::{CAPTION_HEIGHT, View, default_size};
+use pamdp_font::ensure_font_registered;
 
 /// The smallest width and scene height (above the caption strip) a frame may have.
 const MIN_SIDE: u32 = 32;
@@ -83,7 +83,7 @@ impl FrameRenderer {
         };
         let captioned = drawn.and_then(|()| caption.map_or(Ok(()), |text| painter.caption(text)));
         captioned
-            .and_then(|()| area.present().map_err(|e| e.to_string()))
+            .and_then(|()| area.present().map_err(PaintError::new))
             .map_err(|e| RenderError::draw("a frame", e))?;
         drop(area);
         Ok(&self.buffer)
@@ -101,7 +101,7 @@ impl FrameRenderer {
     }
 
     fn draw_background(&self, domain: Domain) -> Result<Vec<u8>, RenderError> {
-        ensure_font_registered().map_err(|_| RenderError::Font)?;
+        ensure_font_registered()?;
         let mut buffer = vec![0; self.buffer.len()];
         let area = BitMapBackend::with_buffer(&mut buffer, (self.width, self.height)).into_drawing_area();
         let painter = Painter::new(&area, self.view(domain));
@@ -111,7 +111,7 @@ impl FrameRenderer {
         };
         drawn
             .and_then(|()| painter.caption(""))
-            .and_then(|()| area.present().map_err(|e| e.to_string()))
+            .and_then(|()| area.present().map_err(PaintError::new))
             .map_err(|e| RenderError::draw("the background", e))?;
         drop(area);
         Ok(buffer)

@@ -15,16 +15,16 @@
 //!
 //! [`FrameRenderer::rgb_array`] draws one state into a reused RGB buffer with the same code
 //! (Gymnasium's `render_mode="rgb_array"`). Text uses the bundled DejaVu Sans font
-//! ([`font`]); GIFs use a fixed palette ([`gif`]). World-to-image transforms are in [`view`].
+//! (`pamdp-font`); GIFs use a fixed palette ([`gif`]). World-to-image transforms are in
+//! [`view`]. Episodes of any [`pamdp_core::Policy`] are recorded by [`record_policy`].
 
-pub mod agent_episode;
 pub mod error;
-pub mod font;
 mod frame;
 pub mod gif;
 pub mod goal;
 pub mod paint;
 pub mod platform;
+pub mod policy_episode;
 pub mod trajectory;
 pub mod view;
 
@@ -36,14 +36,14 @@ use plotters::prelude::{BitMapBackend, DrawingBackend, IntoDrawingArea, SVGBacke
 
 use pamdp_domains::Domain;
 
-pub use agent_episode::record_agent;
 pub use error::RenderError;
 pub use frame::{FrameRenderer, check_size};
+pub use policy_episode::record_policy;
 pub use trajectory::{Decision, RecordingEnv, Trajectory, from_golden, record_episode};
 pub use view::View;
 
 use crate::gif::GifWriter;
-use crate::paint::Painter;
+use crate::paint::{PaintError, PaintResult, Painter};
 
 /// GIF frame delay of Goal, in hundredths of a second: one RoboCup server cycle (100 ms).
 pub const GOAL_FRAME_DELAY_CS: u16 = 10;
@@ -145,14 +145,14 @@ fn draw_still_on<DB: DrawingBackend>(
     t: &Trajectory,
     width: u32,
     height: u32,
-) -> Result<(), String> {
-    font::ensure_font_registered().map_err(|e| e.to_string())?;
+) -> PaintResult {
+    pamdp_font::ensure_font_registered().map_err(PaintError::new)?;
     let painter = Painter::new(area, View::for_domain(t.domain, width, height));
     match t.domain {
         Domain::Goal => goal::draw_still(&painter, t)?,
         Domain::Platform => platform::draw_still(&painter, t)?,
     }
-    area.present().map_err(|e| e.to_string())
+    area.present().map_err(PaintError::new)
 }
 
 /// Writes every frame of `t` as an animated GIF of `size` frames, at the domain's frame rate,

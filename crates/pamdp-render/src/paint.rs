@@ -6,8 +6,8 @@ use plotters::element::{Circle, PathElement, Polygon, Rectangle, Text};
 use plotters::prelude::{DrawingArea, DrawingBackend, IntoFont};
 use plotters::style::{Color, RGBColor, ShapeStyle};
 
-use crate::font::FONT_FAMILY;
 use crate::view::{CAPTION_HEIGHT, View};
+use pamdp_font::FONT_FAMILY;
 
 /// The striker, and the Platform player.
 pub const PLAYER_BLUE: RGBColor = RGBColor(30, 90, 220);
@@ -77,8 +77,20 @@ pub struct Painter<'a, DB: DrawingBackend> {
     pub view: View,
 }
 
-/// Drawing failed; the message is the backend's.
-pub type PaintResult = Result<(), String>;
+/// Drawing failed; the message is the plotters backend's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct PaintError(String);
+
+impl PaintError {
+    /// The error of a plotters backend or drawing area, by its message.
+    pub fn new(err: impl std::fmt::Display) -> Self {
+        Self(err.to_string())
+    }
+}
+
+/// What a drawing step returns.
+pub type PaintResult = Result<(), PaintError>;
 
 impl<'a, DB: DrawingBackend> Painter<'a, DB> {
     /// A painter on `area` through `view`.
@@ -88,7 +100,7 @@ impl<'a, DB: DrawingBackend> Painter<'a, DB> {
 
     /// Fills the whole image.
     pub fn fill(&self, colour: RGBColor) -> PaintResult {
-        self.area.fill(&colour).map_err(|e| e.to_string())
+        self.area.fill(&colour).map_err(PaintError::new)
     }
 
     /// A filled disc of world radius `r` (at least `min_px` pixels) at `(x, y)`.
@@ -155,7 +167,7 @@ impl<'a, DB: DrawingBackend> Painter<'a, DB> {
 
     /// A coloured swatch and a name in the caption strip, starting at column `x`; returns the
     /// column after it.
-    pub fn caption_key(&self, x: i32, name: &str, colour: RGBColor) -> Result<i32, String> {
+    pub fn caption_key(&self, x: i32, name: &str, colour: RGBColor) -> Result<i32, PaintError> {
         let (_, y) = self.view.caption_origin();
         self.draw(&Rectangle::new([(x, y + 2), (x + 10, y + 12)], colour.filled()))?;
         self.text(name, (x + 14, y), 12.0, CAPTION_TEXT)?;
@@ -167,7 +179,7 @@ impl<'a, DB: DrawingBackend> Painter<'a, DB> {
         for<'b> &'b E: plotters::element::PointCollection<'b, (i32, i32)>,
         E: plotters::element::Drawable<DB>,
     {
-        self.area.draw(element).map_err(|e| e.to_string())
+        self.area.draw(element).map_err(PaintError::new)
     }
 }
 

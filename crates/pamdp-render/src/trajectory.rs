@@ -6,104 +6,49 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use pamdp_core::{Env, LiveNoise, Noise, ParamAction, ReplayNoise, ZeroNoise};
-use pamdp_domains::goal::{self, GoalEnv, GoalParams, GoalState, KickTarget};
-use pamdp_domains::platform::{self, PlatformEnv, PlatformParams, PlatformState};
-use pamdp_domains::replay::{GoldenEpisode, NoiseMode};
-use pamdp_domains::{Domain, Variant};
+use pamdp_core::{Env, ParamAction};
+use pamdp_domains::goal::{self, KickTarget};
+use pamdp_domains::platform;
+use pamdp_domains::replay::GoldenEpisode;
+use pamdp_domains::{BoxedEnv, Domain, EnvSpec, NoiseSource, Variant};
 
 use crate::error::RenderError;
 
 /// The most decisions [`record_episode`] runs when the environment sets no limit.
 pub const MAX_DECISIONS: usize = 10_000;
 
-/// A Goal or Platform environment with its per-frame recorder, so that episodes of either
-/// domain can be recorded through one type.
-#[derive(Debug, Clone)]
-pub enum RecordingEnv<N: Noise = LiveNoise> {
-    /// Robot Soccer Goal.
-    Goal(GoalEnv<N>),
-    /// Platform.
-    Platform(PlatformEnv<N>),
+/// An environment built from its [`EnvSpec`], which says how to draw its episodes.
+pub struct RecordingEnv {
+    spec: EnvSpec,
+    env: BoxedEnv,
 }
 
-impl RecordingEnv<LiveNoise> {
-    /// A `domain` environment in `variant` with live noise seeded by `seed`; `max_steps` is
-    /// Platform's decision limit (ignored by Goal, whose limit is built in).
-    pub fn from_seed(domain: Domain, variant: Variant, max_steps: Option<u32>, seed: u64) -> Self {
-        Self::new(domain, variant, max_steps, LiveNoise::new(seed))
-    }
-}
-
-impl<N: Noise> RecordingEnv<N> {
-    /// A `domain` environment in `variant` drawing its randomness from `noise`.
-    pub fn new(domain: Domain, variant: Variant, max_steps: Option<u32>, noise: N) -> Self {
-        match domain {
-            Domain::Goal => RecordingEnv::Goal(GoalEnv::new(GoalParams::for_variant(variant), noise)),
-            Domain::Platform => RecordingEnv::Platform(PlatformEnv::new(PlatformParams { variant, max_steps }, noise)),
-        }
+impl RecordingEnv {
+    /// The environment of `spec` drawing its randomness from `noise`.
+    pub fn new(spec: EnvSpec, noise: NoiseSource) -> Self {
+        Self { spec, env: spec.build(noise) }
     }
 
-    /// The domain.
-    pub fn domain(&self) -> Domain {
-        match self {
-            RecordingEnv::Goal(_) => Domain::Goal,
-            RecordingEnv::Platform(_) => Domain::Platform,
-        }
+    /// The environment of `spec` with live noise seeded by `seed`.
+    pub fn live(spec: EnvSpec, seed: u64) -> Self {
+        Self::new(spec, NoiseSource::Live(seed))
     }
 
-    /// The variant.
-    pub fn variant(&self) -> Variant {
-        match self {
-            RecordingEnv::Goal(env) => env.params().variant,
-            RecordingEnv::Platform(env) => env.params().variant,
-        }
+    /// The environment of `spec` drawing from `noise`, with an episode started from the raw
+    /// `state` (Goal: 14 values and `time`; Platform: 8).
+    pub fn at(spec: EnvSpec, noise: NoiseSource, state: &[f64], time: u32) -> Result<Self, RenderError> {
+        let env = spec.build_at(noise, state, time).map_err(|cause| RenderError::Env { step: 0, cause })?;
+        Ok(Self { spec, env })
     }
 
-    /// Where Goal's kick-to sends the ball (the default for Platform, which has no kick).
-    pub fn kick_target(&self) -> KickTarget {
-        match self {
-            RecordingEnv::Goal(env) => env.params().kick_target,
-            RecordingEnv::Platform(_) => KickTarget::default(),
-        }
+    /// What the environment is.
+    pub fn spec(&self) -> EnvSpec {
+        self.spec
     }
 
-    /// The environment, as the common [`Env`] contract.
+    /// The environment.
     pub fn env_mut(&mut self) -> &mut dyn Env {
-        match self {
-            RecordingEnv::Goal(env) => env,
-            RecordingEnv::Platform(env) => env,
-        }
-    }
-
-    /// Switches the per-frame recorder on or off.
-    pub fn record_frames(&mut self, on: bool) {
-        match self {
-            RecordingEnv::Goal(env) => env.record_frames(on),
-            RecordingEnv::Platform(env) => env.record_frames(on),
-        }
-    }
-
-    /// The raw states of the last step's frames, flattened.
-    pub fn recorded_frames(&self) -> &[f64] {
-        match self {
-            RecordingEnv::Goal(env) => env.recorded_frames(),
-            RecordingEnv::Platform(env) => env.recorded_frames(),
-        }
-    }
-
-    /// Starts an episode from the raw state `raw` (Goal: 14 values and `time` 0; Platform: 8).
-    pub fn reset_to_raw(&mut self, raw: &[f64], time: u32) -> Result<(), RenderError> {
-        let env_error = |cause| RenderError::Env { step: 0, cause };
-        match self {
-            RecordingEnv::Goal(env) => {
-                env.reset_to(GoalState::from_raw(raw, time).map_err(env_error)?).map_err(env_error)?;
-            }
-            RecordingEnv::Platform(env) => {
-                env.reset_to(PlatformState::from_raw(raw).map_err(env_error)?).map_err(env_error)?;
-            }
-        }
-        Ok(())
+        self.env.as_mut()
     }
 }
 
@@ -245,56 +190,49 @@ pub fn action_name(domain: Domain, a: usize) -> &'static str {
 
 /// Resets `env` with `seed` (or continuing its stream, if `None`) and records one episode,
 /// acting with `policy` on each observation, until the episode ends or [`MAX_DECISIONS`].
-pub fn record_episode<N: Noise>(
-    env: &mut RecordingEnv<N>,
+pub fn record_episode(
+    env: &mut RecordingEnv,
     seed: Option<u64>,
-    mut policy: impl FnMut(&[f64]) -> ParamAction,
+    mut policy: impl FnMut(&[f64]) -> Result<ParamAction, RenderError>,
 ) -> Result<Trajectory, RenderError> {
     env.env_mut().reset(seed);
-    record_from_current(env, |obs| Some(policy(obs)))
+    record_from_current(env, |obs| policy(obs).map(Some))
 }
 
 /// Records the episode of `golden` (a golden-format or replay-format episode): from its initial
-/// state, with its recorded parameters and its recorded (or zero) noise.
+/// state, with its recorded parameters and its recorded (or zero) noise, on its domain and
+/// variant with the domain's default step limit.
 pub fn from_golden(golden: &GoldenEpisode) -> Result<Trajectory, RenderError> {
-    match golden.noise_mode {
-        NoiseMode::Zero => record_golden(golden, ZeroNoise),
-        NoiseMode::Recorded => {
-            let draws = golden.steps.iter().map(|s| s.noise.clone().unwrap_or_default()).collect();
-            record_golden(golden, ReplayNoise::new(draws))
-        }
-    }
-}
-
-fn record_golden<N: Noise>(golden: &GoldenEpisode, noise: N) -> Result<Trajectory, RenderError> {
-    // Platform's golden episodes carry their own truncation flag; no extra limit applies.
-    let mut env = RecordingEnv::new(golden.domain, golden.variant, None, noise);
-    env.reset_to_raw(&golden.initial_state.state, golden.initial_state.time)?;
+    let spec = EnvSpec::new(golden.domain, golden.variant);
+    let initial = &golden.initial_state;
+    let mut env = RecordingEnv::at(spec, golden.noise_source(), &initial.state, initial.time)?;
     let mut steps = golden.steps.iter();
     record_from_current(&mut env, |_| {
-        steps.next().map(|s| ParamAction::new(s.action, s.input_params().unwrap_or_default().to_vec()))
+        Ok(steps.next().map(|s| ParamAction::new(s.action, s.input_params().unwrap_or_default().to_vec())))
     })
 }
 
 /// Records from the current state until the episode ends or `policy` returns `None`.
-fn record_from_current<N: Noise>(
-    env: &mut RecordingEnv<N>,
-    mut policy: impl FnMut(&[f64]) -> Option<ParamAction>,
+fn record_from_current(
+    recording: &mut RecordingEnv,
+    mut policy: impl FnMut(&[f64]) -> Result<Option<ParamAction>, RenderError>,
 ) -> Result<Trajectory, RenderError> {
+    let spec = recording.spec;
+    let env = recording.env.as_mut();
     env.record_frames(true);
-    let limit = env.env_mut().max_episode_steps().map_or(MAX_DECISIONS, |n| n as usize).min(MAX_DECISIONS);
+    let limit = env.max_episode_steps().map_or(MAX_DECISIONS, |n| n as usize).min(MAX_DECISIONS);
     let mut trajectory = Trajectory {
-        domain: env.domain(),
-        variant: env.variant(),
-        kick_target: env.kick_target(),
+        domain: spec.domain,
+        variant: spec.variant,
+        kick_target: spec.kick_target,
         decisions: Vec::new(),
-        frames: env.env_mut().state().to_vec(),
+        frames: env.state().to_vec(),
         outcome: None,
     };
     for step in 0..limit {
-        let Some(action) = policy(env.env_mut().observation()) else { break };
-        let state_before = env.env_mut().state().to_vec();
-        let result = env.env_mut().step(&action).map_err(|cause| RenderError::Env { step, cause })?;
+        let Some(action) = policy(env.observation())? else { break };
+        let state_before = env.state().to_vec();
+        let result = env.step(&action).map_err(|cause| RenderError::Env { step, cause })?;
         let (reward, frames, done, params) = (result.reward, result.frames, result.done(), result.executed.to_vec());
         trajectory.decisions.push(Decision { action: action.index, params, reward, frames, state_before });
         trajectory.frames.extend_from_slice(env.recorded_frames());
@@ -302,7 +240,7 @@ fn record_from_current<N: Noise>(
             break;
         }
     }
-    trajectory.outcome = env.env_mut().outcome().map(|o| o.label.to_owned());
+    trajectory.outcome = env.outcome().map(|o| o.label.to_owned());
     env.record_frames(false);
     Ok(trajectory)
 }
@@ -312,8 +250,8 @@ mod tests {
     use super::*;
 
     fn platform_runs() -> Trajectory {
-        let mut env = RecordingEnv::from_seed(Domain::Platform, Variant::GymPort, Some(200), 1);
-        record_episode(&mut env, Some(1), |_| ParamAction::new(0, vec![30.0])).unwrap()
+        let mut env = RecordingEnv::live(EnvSpec::new(Domain::Platform, Variant::GymPort), 1);
+        record_episode(&mut env, Some(1), |_| Ok(ParamAction::new(0, vec![30.0]))).unwrap()
     }
 
     #[test]

@@ -1,5 +1,4 @@
-//! Render smoke tests on both domains, from golden episodes and from presets' initial
-//! policies: every file is written, the PNG and GIF decode with the expected size, the GIF has
+//! Render smoke tests on both domains, from golden episodes and from episodes of a policy: every file is written, the PNG and GIF decode with the expected size, the GIF has
 //! one frame per trajectory frame, the SVG parses and the CSV has one row per frame. And the
 //! pixel test: in hand-made states the entities are drawn where the view puts them.
 
@@ -9,13 +8,11 @@ use std::path::Path;
 
 use image::AnimationDecoder;
 use image::codecs::gif::GifDecoder;
+use pamdp_core::{ActMode, ObservationError, ParamAction, Policy};
 use pamdp_domains::replay::parse_episode;
-use pamdp_domains::{Domain, Variant};
-use pamdp_linear::{LinearAgent, presets};
+use pamdp_domains::{Domain, EnvSpec, Variant};
 use pamdp_render::paint::{BALL_WHITE, OPPONENT_RED, PLAYER_BLUE};
-use pamdp_render::{
-    FrameRenderer, RecordingEnv, RenderOptions, Trajectory, from_golden, record_episode, render_episode,
-};
+use pamdp_render::{FrameRenderer, RenderOptions, Trajectory, from_golden, record_policy, render_episode};
 use plotters::style::RGBColor;
 
 fn golden(domain: Domain, k: usize) -> Trajectory {
@@ -25,12 +22,40 @@ fn golden(domain: Domain, k: usize) -> Trajectory {
     from_golden(&parse_episode(line, k + 1).unwrap()).unwrap()
 }
 
-fn preset_episode(name: &str, seed: u64) -> Trajectory {
-    let preset = presets::by_name(name).unwrap();
-    let mut agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax).unwrap();
-    let spec = &preset.env;
-    let mut env = RecordingEnv::from_seed(spec.domain, spec.variant, spec.max_steps, seed);
-    record_episode(&mut env, None, |obs| agent.act_greedy(obs).clone()).unwrap()
+/// Goal: kicks the ball forward, then shoots at the far post; Platform: runs, then hops.
+struct Scripted {
+    domain: Domain,
+    decisions: usize,
+}
+
+impl Policy for Scripted {
+    fn observation_dim(&self) -> usize {
+        0
+    }
+
+    fn num_actions(&self) -> usize {
+        3
+    }
+
+    fn param_dim(&self, a: usize) -> usize {
+        if self.domain == Domain::Goal && a == 0 { 2 } else { 1 }
+    }
+
+    fn act(&mut self, _: &[f64], _: ActMode<'_>, action: &mut ParamAction) -> Result<(), ObservationError> {
+        let first = self.decisions == 0;
+        self.decisions += 1;
+        match (self.domain, first) {
+            (Domain::Goal, true) => action.set(0, &[14.0, 0.0]),
+            (Domain::Goal, false) => action.set(2, &[6.5]),
+            (Domain::Platform, true) => action.set(0, &[25.0]),
+            (Domain::Platform, false) => action.set(1, &[300.0]),
+        }
+        Ok(())
+    }
+}
+
+fn policy_episode(spec: EnvSpec, seed: u64) -> Trajectory {
+    record_policy(&mut Scripted { domain: spec.domain, decisions: 0 }, spec, seed, false).unwrap()
 }
 
 /// Renders `t` and checks every file.
@@ -80,15 +105,15 @@ fn platform_golden_episode_renders() {
 }
 
 #[test]
-fn goal_preset_episode_renders_at_a_chosen_size() {
-    let t = preset_episode("goal-qpamdp1-orig", 3);
+fn goal_policy_episode_renders_at_a_chosen_size() {
+    let t = policy_episode(EnvSpec::new(Domain::Goal, Variant::Original), 3);
     assert_eq!((t.domain, t.variant), (Domain::Goal, Variant::Original));
     check_render(&t, RenderOptions { frame_size: Some((240, 300)), still_scale: 1 });
 }
 
 #[test]
-fn platform_preset_episode_renders_at_a_chosen_size() {
-    let t = preset_episode("platform-qpamdp-mpdqn", 5);
+fn platform_policy_episode_renders_at_a_chosen_size() {
+    let t = policy_episode(EnvSpec::new(Domain::Platform, Variant::GymPort), 5);
     assert_eq!(t.domain, Domain::Platform);
     check_render(&t, RenderOptions { frame_size: Some((480, 160)), still_scale: 3 });
 }

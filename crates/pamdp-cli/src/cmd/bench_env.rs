@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Result, ensure};
 use pamdp_core::seed::derive_seed;
 use pamdp_core::{ParamAction, UniformPolicy, rollout};
-use pamdp_domains::{Domain, Variant, make_env};
+use pamdp_domains::{Domain, EnvSpec, Variant};
 use serde::Serialize;
 
 /// Options of `pamdp bench-env`.
@@ -48,7 +48,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         args.seconds
     );
     let budget = Duration::from_secs_f64(args.seconds);
-    let mut env = make_env(args.domain, args.variant, derive_seed(args.seed, "env", 0));
+    let mut env = EnvSpec::new(args.domain, args.variant).live(derive_seed(args.seed, "env", 0));
     let mut policy = UniformPolicy::new(env.action_space().clone(), derive_seed(args.seed, "policy", 0));
     let mut action = ParamAction::default();
     let (mut episodes, mut decisions, mut frames) = (0_u64, 0_u64, 0_u64);

@@ -7,7 +7,7 @@ use std::time::Instant;
 use anyhow::Result;
 use pamdp_core::seed::derive_seed;
 use pamdp_core::{ParamAction, UniformPolicy, rollout};
-use pamdp_domains::{Domain, Variant, make_env};
+use pamdp_domains::{Domain, EnvSpec, Variant};
 
 /// Options of `pamdp demo`.
 #[derive(Debug, clap::Args)]
@@ -33,7 +33,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     for (d, domain) in Domain::ALL.into_iter().enumerate() {
         for (v, variant) in Variant::ALL.into_iter().enumerate() {
             let stream = (2 * d + v) as u64;
-            let mut env = make_env(domain, variant, derive_seed(args.seed, "env", stream));
+            let mut env = EnvSpec::new(domain, variant).live(derive_seed(args.seed, "env", stream));
             let mut policy = UniformPolicy::new(env.action_space().clone(), derive_seed(args.seed, "policy", stream));
             let mut action = ParamAction::default();
             let (mut sum, mut sum_sq, mut successes, mut decisions, mut frames) = (0.0, 0.0, 0, 0_u64, 0_u64);

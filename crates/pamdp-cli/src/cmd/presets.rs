@@ -1,9 +1,9 @@
-//! `pamdp presets [NAME]`: the built-in learner presets.
+//! `pamdp presets [NAME]`: the built-in learner presets of every family.
 
 use std::process::ExitCode;
 
 use anyhow::Result;
-use pamdp_linear::presets;
+use pamdp_agents::{AgentPreset, registry};
 
 /// Options of `pamdp presets`.
 #[derive(Debug, clap::Args)]
@@ -15,10 +15,10 @@ pub struct Args {
 /// Lists the presets (name and one-line description), or prints one.
 pub fn run(args: &Args) -> Result<ExitCode> {
     match &args.name {
-        Some(name) => println!("{}", serde_json::to_string_pretty(&presets::by_name(name)?)?),
+        Some(name) => println!("{}", serde_json::to_string_pretty(&AgentPreset::builtin(name)?)?),
         None => {
-            for preset in presets::all() {
-                println!("{:<30} {}", preset.name, preset.description);
+            for name in registry::preset_names() {
+                println!("{:<30} {}", name, AgentPreset::builtin(name)?.description());
             }
         }
     }

@@ -5,10 +5,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, anyhow, bail};
+use pamdp_agents::{AgentPreset, Session};
 use pamdp_domains::replay::parse_episode;
-use pamdp_linear::presets;
-use pamdp_linear::{LinearAgent, SavedAgent};
-use pamdp_render::{RenderOptions, Trajectory, check_size, from_golden, record_agent, render_episode};
+use pamdp_render::{RenderOptions, Trajectory, check_size, from_golden, record_policy, render_episode};
 
 /// Options of `pamdp render`.
 #[derive(Debug, clap::Args)]
@@ -108,18 +107,18 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 pub fn record(source: &Source) -> Result<Trajectory> {
     match source {
         Source::Replay { file, episode } => record_replay(file, *episode),
-        Source::Agent { file, seed, sampled } => {
-            let saved = SavedAgent::load(file)?;
-            let mut agent = saved.to_agent().with_context(|| format!("{}", file.display()))?;
-            Ok(record_agent(&mut agent, &saved.preset.env, *seed, *sampled)?)
-        }
+        Source::Agent { file, seed, sampled } => record_session(Session::load(file, None)?, *seed, *sampled),
         Source::Preset { name, seed, sampled } => {
-            let preset = presets::by_name(name)?;
-            let mut agent = LinearAgent::new(preset.features.clone(), preset.policy.clone(), preset.softmax)
-                .with_context(|| format!("preset `{name}`"))?;
-            Ok(record_agent(&mut agent, &preset.env, *seed, *sampled)?)
+            let session = Session::new(AgentPreset::builtin(name)?, 0).with_context(|| format!("preset `{name}`"))?;
+            record_session(session, *seed, *sampled)
         }
     }
+}
+
+/// An episode of the session's policy on its environment with live noise seeded by `seed`.
+fn record_session(mut session: Session, seed: u64, sampled: bool) -> Result<Trajectory> {
+    let spec = session.env_spec();
+    Ok(record_policy(session.policy(), spec, seed, sampled)?)
 }
 
 fn record_replay(file: &PathBuf, episode: usize) -> Result<Trajectory> {

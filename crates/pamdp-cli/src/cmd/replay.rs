@@ -1,13 +1,13 @@
 //! `pamdp replay`: golden episodes through the simulators.
 
-use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use pamdp_domains::replay::{Tolerance, compare, parse_episode, replay};
+use pamdp_core::Tolerance;
+use pamdp_domains::replay::{GoldenCheck, parse_episode, replay};
 
 /// Options of `pamdp replay`.
 #[derive(Debug, clap::Args)]
@@ -27,13 +27,6 @@ pub struct Args {
     tol: f64,
 }
 
-#[derive(Default)]
-struct Tally {
-    episodes: usize,
-    matching: usize,
-    first_failure: Option<String>,
-}
-
 /// Replays every episode of the file; see [`Args`].
 pub fn run(args: &Args) -> Result<ExitCode> {
     let name = args.file.display().to_string();
@@ -46,8 +39,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         (None, false) => Some(Box::new(BufWriter::new(std::io::stdout().lock()))),
         (None, true) => None,
     };
-    let tol = Tolerance { rtol: args.tol, atol: args.tol };
-    let mut tallies: BTreeMap<&'static str, Tally> = BTreeMap::new();
+    let mut check = GoldenCheck::new(Tolerance::both(args.tol));
     let mut incomplete = 0;
     for (index, line) in BufReader::new(input).lines().enumerate() {
         let number = index + 1;
@@ -56,7 +48,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             continue;
         }
         let golden = parse_episode(&line, number).with_context(|| name.clone())?;
-        let result = replay(&golden);
+        let result = if args.check { check.check(number, &golden) } else { replay(&golden) };
         if let Some(err) = &result.error {
             incomplete += 1;
             eprintln!("warning: {name}: line {number}: {err}");
@@ -65,33 +57,20 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             serde_json::to_writer(&mut *out, &result.episode)?;
             out.write_all(b"\n")?;
         }
-        if args.check {
-            let tally = tallies.entry(golden.domain.as_str()).or_default();
-            tally.episodes += 1;
-            match (&result.error, compare(&result.episode, &golden, tol)) {
-                (None, Ok(())) => tally.matching += 1,
-                (Some(err), _) => {
-                    tally.first_failure.get_or_insert_with(|| format!("line {number}: {err}"));
-                }
-                (None, Err(mismatch)) => {
-                    tally.first_failure.get_or_insert_with(|| format!("line {number}: {mismatch}"));
-                }
-            }
-        }
     }
     if let Some(mut out) = sink {
         out.flush()?;
     }
-    let mut all_match = incomplete == 0;
-    for (domain, tally) in &tallies {
+    let all_match = incomplete == 0 && (!args.check || check.passed());
+    for (domain, tally) in check.tallies() {
         print!("{domain}: {}/{} episodes match", tally.matching, tally.episodes);
-        if let Some(failure) = &tally.first_failure {
-            all_match = false;
-            print!("; first mismatch: {failure}");
+        if let Some(failure) = check.first_failure(domain) {
+            print!("; first mismatch: {}", failure.message);
         }
         println!();
     }
     if args.check {
+        let tol = check.tolerance();
         println!("tolerance: rtol={:e} atol={:e}", tol.rtol, tol.atol);
         println!("RESULT: {}", if all_match { "PASS" } else { "FAIL" });
     }

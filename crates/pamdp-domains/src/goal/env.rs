@@ -1,6 +1,6 @@
 //! [`GoalEnv`]: the Robot Soccer Goal environment (`domains.md` §1.4, §1.9, §1.12).
 
-use pamdp_core::{BoxSpace, Env, EnvError, LiveNoise, Noise, Outcome, ParamAction, ParamActionSpace, Step};
+use pamdp_core::{BoxSpace, Env, EnvError, LiveNoise, Noise, NoiseState, Outcome, ParamAction, ParamActionSpace, Step};
 
 use super::angles::angle_between;
 use super::constants::{
@@ -115,18 +115,6 @@ impl<N: Noise> GoalEnv<N> {
         state.validate()?;
         self.start(state);
         Ok(&self.obs)
-    }
-
-    /// Switches the per-frame recorder on or off (off by default, when it costs nothing).
-    pub fn record_frames(&mut self, on: bool) {
-        self.recorder.set(on);
-    }
-
-    /// The raw state ([`GoalState::to_raw`] layout) after every simulated frame of the last
-    /// step, flattened: `STATE_DIM` values per frame. Empty when recording is off, after a
-    /// reset, and after a step that simulated nothing (the timeout).
-    pub fn recorded_frames(&self) -> &[f64] {
-        self.recorder.frames()
     }
 
     /// How the finished episode ended.
@@ -302,5 +290,25 @@ impl<N: Noise> Env for GoalEnv<N> {
 
     fn outcome(&self) -> Option<Outcome> {
         self.outcome.map(|o| Outcome { label: o.label(), success: o == GoalOutcome::Goal })
+    }
+
+    /// Records the raw state ([`Env::state`] layout) after every simulated frame of each step;
+    /// off by default, when it costs nothing. Empty after a reset and after a step that simulated
+    /// nothing.
+    fn record_frames(&mut self, on: bool) -> bool {
+        self.recorder.set(on);
+        true
+    }
+
+    fn recorded_frames(&self) -> &[f64] {
+        self.recorder.frames()
+    }
+
+    fn noise_state(&self) -> Option<NoiseState> {
+        self.noise.snapshot()
+    }
+
+    fn restore_noise(&mut self, state: &NoiseState) -> Result<(), EnvError> {
+        if self.noise.restore(state) { Ok(()) } else { Err(EnvError::NoiseNotRestorable { env: self.name() }) }
     }
 }

@@ -1,9 +1,12 @@
 //! The Goal environment's options.
 
+use serde::{Deserialize, Serialize};
+
 use crate::variant::Variant;
 
 /// Where a kick-to action sends the ball.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum KickTarget {
     /// The reference behaviour (`domains.md` §1.5, §1.15): the simulator receives only the
     /// first parameter and numpy broadcasting makes the target `(x, x)`; `y` is ignored. The

@@ -1,6 +1,6 @@
 //! [`PlatformEnv`]: the Platform environment (`domains.md` §2.7, §2.9, §2.10).
 
-use pamdp_core::{BoxSpace, Env, EnvError, LiveNoise, Noise, Outcome, ParamAction, ParamActionSpace, Step};
+use pamdp_core::{BoxSpace, Env, EnvError, LiveNoise, Noise, NoiseState, Outcome, ParamAction, ParamActionSpace, Step};
 
 use super::constants::{
     DT, ENEMY_SPEED, HOP_DEV, HOP_DY, LEAP_DEV, LEAP_DY, MAX_DX, PARAMETERS_MAX, PARAMETERS_MIN, RUN_SECONDS,
@@ -139,18 +139,6 @@ impl<N: Noise> PlatformEnv<N> {
         state.validate()?;
         self.start(state);
         Ok(self.observation())
-    }
-
-    /// Switches the per-frame recorder on or off (off by default, when it costs nothing).
-    pub fn record_frames(&mut self, on: bool) {
-        self.recorder.set(on);
-    }
-
-    /// The raw state ([`PlatformState::to_raw`] layout) after every simulated frame of the
-    /// last step, flattened: `STATE_DIM` values per frame. Empty when recording is off and
-    /// after a reset.
-    pub fn recorded_frames(&self) -> &[f64] {
-        self.recorder.frames()
     }
 
     /// How the finished episode ended.
@@ -325,5 +313,25 @@ impl<N: Noise> Env for PlatformEnv<N> {
 
     fn outcome(&self) -> Option<Outcome> {
         self.outcome.map(|o| Outcome { label: o.label(), success: o == PlatformOutcome::Goal })
+    }
+
+    /// Records the raw state ([`Env::state`] layout) after every simulated frame of each step;
+    /// off by default, when it costs nothing. Empty after a reset and after a step that simulated
+    /// nothing.
+    fn record_frames(&mut self, on: bool) -> bool {
+        self.recorder.set(on);
+        true
+    }
+
+    fn recorded_frames(&self) -> &[f64] {
+        self.recorder.frames()
+    }
+
+    fn noise_state(&self) -> Option<NoiseState> {
+        self.noise.snapshot()
+    }
+
+    fn restore_noise(&mut self, state: &NoiseState) -> Result<(), EnvError> {
+        if self.noise.restore(state) { Ok(()) } else { Err(EnvError::NoiseNotRestorable { env: self.name() }) }
     }
 }

@@ -1,37 +1,12 @@
-//! Compares a replayed episode with the golden one, with `tools/golden_check.py`'s rules.
+//! Compares a replayed episode with the golden one, by the rules of `tools/golden_check.py`
+//! ([`Tolerance`] on numbers, exact equality on actions, flags, frame counts and outcomes).
 
 use std::fmt;
 
+use pamdp_core::Tolerance;
+
 use super::format::GoldenEpisode;
 use super::run::ReplayedEpisode;
-
-/// Numbers `a` (replayed) and `b` (golden) match when `|a − b| ≤ atol + rtol·|b|`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tolerance {
-    /// Relative tolerance (default 1e-6).
-    pub rtol: f64,
-    /// Absolute tolerance (default 1e-6).
-    pub atol: f64,
-}
-
-impl Default for Tolerance {
-    fn default() -> Self {
-        Self { rtol: 1e-6, atol: 1e-6 }
-    }
-}
-
-impl Tolerance {
-    /// Whether `got` matches `expected` (two NaNs match; infinities must be equal).
-    pub fn close(&self, got: f64, expected: f64) -> bool {
-        if got.is_nan() || expected.is_nan() {
-            return got.is_nan() && expected.is_nan();
-        }
-        if got.is_infinite() || expected.is_infinite() {
-            return got == expected;
-        }
-        (got - expected).abs() <= self.atol + self.rtol * expected.abs()
-    }
-}
 
 /// The first difference between a replay and its golden episode.
 #[derive(Debug, Clone, PartialEq)]

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::spec::NoiseSource;
 use crate::variant::{Domain, Variant};
 
 /// Where a golden episode's noise comes from.
@@ -91,6 +92,18 @@ pub struct GoldenEpisode {
     pub initial_state: InitialState,
     /// The steps, in order.
     pub steps: Vec<GoldenStep>,
+}
+
+impl GoldenEpisode {
+    /// The noise to replay the episode with: its recorded draws, or the noise-free dynamics.
+    pub fn noise_source(&self) -> NoiseSource {
+        match self.noise_mode {
+            NoiseMode::Zero => NoiseSource::Zero,
+            NoiseMode::Recorded => {
+                NoiseSource::Recorded(self.steps.iter().map(|s| s.noise.clone().unwrap_or_default()).collect())
+            }
+        }
+    }
 }
 
 /// A line that is not a well-formed golden episode.

@@ -3,7 +3,8 @@
 //! compare the result with what the reference recorded.
 //!
 //! ```
-//! use pamdp_domains::replay::{compare, parse_episode, replay, Tolerance};
+//! use pamdp_core::Tolerance;
+//! use pamdp_domains::replay::{compare, parse_episode, replay};
 //!
 //! let line = r#"{"domain":"platform","variant":"gym-port","noise_mode":"zero",
 //!   "initial_state":{"state":[0,40,0,0,230,-30,730,-30]},
@@ -14,10 +15,12 @@
 //! assert_eq!(compare(&replayed.episode, &golden, Tolerance::default()), Ok(()));
 //! ```
 
+mod check;
 mod compare;
 mod format;
 mod run;
 
-pub use compare::{Mismatch, Tolerance, compare};
+pub use check::{Failure, GoldenCheck, Tally};
+pub use compare::{Mismatch, compare};
 pub use format::{FormatError, GoldenEpisode, GoldenStep, InitialState, NoiseMode, parse_episode};
 pub use run::{Replay, ReplayError, ReplayedEpisode, ReplayedStep, replay};

@@ -3,11 +3,10 @@
 use serde::Serialize;
 use thiserror::Error;
 
-use pamdp_core::{Env, EnvError, Noise, ParamAction, ReplayNoise, ZeroNoise};
+use pamdp_core::{Env, EnvError, ParamAction};
 
 use super::format::{GoldenEpisode, GoldenStep, NoiseMode};
-use crate::goal::{GoalEnv, GoalParams, GoalState};
-use crate::platform::{PlatformEnv, PlatformParams, PlatformState};
+use crate::spec::EnvSpec;
 use crate::variant::{Domain, Variant};
 
 /// One replayed step, in the order the replay output writes its fields.
@@ -88,7 +87,9 @@ pub struct Replay {
 }
 
 /// Replays `golden` from its initial state with its parameters and its recorded (or zero)
-/// noise, checking that every step consumes exactly its recorded draws.
+/// noise, checking that every step consumes exactly its recorded draws. The environment is the
+/// golden episode's domain and variant with the domain's default step limit
+/// ([`EnvSpec::new`]).
 pub fn replay(golden: &GoldenEpisode) -> Replay {
     let mut episode = ReplayedEpisode {
         domain: golden.domain,
@@ -100,38 +101,18 @@ pub fn replay(golden: &GoldenEpisode) -> Replay {
         ret: 0.0,
         steps: Vec::with_capacity(golden.steps.len()),
     };
-    let error = match golden.noise_mode {
-        NoiseMode::Zero => replay_with(golden, ZeroNoise, &mut episode),
-        NoiseMode::Recorded => {
-            let draws = golden.steps.iter().map(|s| s.noise.clone().unwrap_or_default()).collect();
-            replay_with(golden, ReplayNoise::new(draws), &mut episode)
-        }
-    }
-    .err();
+    let initial = &golden.initial_state;
+    let spec = EnvSpec::new(golden.domain, golden.variant);
+    let error = match spec.build_at(golden.noise_source(), &initial.state, initial.time) {
+        Ok(mut env) => run_steps(env.as_mut(), &golden.steps, &mut episode).err(),
+        Err(cause) => Some(ReplayError::InitialState(cause)),
+    };
     episode.n_steps = episode.steps.len();
     episode.ret = episode.steps.iter().map(|s| s.reward).sum();
     Replay { episode, error }
 }
 
-fn replay_with<N: Noise>(golden: &GoldenEpisode, noise: N, out: &mut ReplayedEpisode) -> Result<(), ReplayError> {
-    let initial = &golden.initial_state;
-    match golden.domain {
-        Domain::Goal => {
-            let mut env = GoalEnv::new(GoalParams::for_variant(golden.variant), noise);
-            let state = GoalState::from_raw(&initial.state, initial.time).map_err(ReplayError::InitialState)?;
-            env.reset_to(state).map_err(ReplayError::InitialState)?;
-            run_steps(&mut env, &golden.steps, out)
-        }
-        Domain::Platform => {
-            let mut env = PlatformEnv::new(PlatformParams::for_variant(golden.variant), noise);
-            let state = PlatformState::from_raw(&initial.state).map_err(ReplayError::InitialState)?;
-            env.reset_to(state).map_err(ReplayError::InitialState)?;
-            run_steps(&mut env, &golden.steps, out)
-        }
-    }
-}
-
-fn run_steps<E: Env>(env: &mut E, steps: &[GoldenStep], out: &mut ReplayedEpisode) -> Result<(), ReplayError> {
+fn run_steps(env: &mut dyn Env, steps: &[GoldenStep], out: &mut ReplayedEpisode) -> Result<(), ReplayError> {
     let mut action = ParamAction::default();
     for (i, step) in steps.iter().enumerate() {
         action.set(step.action, step.input_params().unwrap_or_default());

@@ -1,13 +1,15 @@
-//! What the conformance tests against `data/golden/learners/` share: reading a fixture and its
-//! numbers, and the golden tolerance.
+//! What the integration tests share: reading a fixture of `data/golden/learners/` and its
+//! numbers, the golden tolerance, and training a learner while recording its episodes.
 // Each test binary uses its own part of this module.
 #![allow(dead_code)]
 
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-/// The golden tolerance: `|mine − ref| ≤ TOLERANCE · max(1, |ref|)` (`learner-goldens.md` §1).
-pub const TOLERANCE: f64 = 1e-9;
+pub use pamdp_core::Tolerance;
+
+/// The learner recordings' tolerance (`docs/algorithms.md` §12): `|mine − ref| ≤ 1e-9 + 1e-9·|ref|`.
+pub const TOLERANCE: Tolerance = Tolerance::LEARNERS;
 
 /// The fixture `name` of `data/golden/learners/`, parsed as `T` (exact f64s).
 pub fn load<T: DeserializeOwned>(name: &str) -> T {
@@ -31,5 +33,33 @@ pub fn floats(v: &Value) -> Vec<f64> {
 
 /// Whether `mine` is within the golden tolerance of `reference`.
 pub fn close(mine: f64, reference: f64) -> bool {
-    (mine - reference).abs() <= TOLERANCE * reference.abs().max(1.0)
+    TOLERANCE.close(mine, reference)
+}
+
+/// `|mine − ref| / max(1, |ref|)`, the deviation the tests report.
+pub fn scaled_deviation(mine: f64, reference: f64) -> f64 {
+    (mine - reference).abs() / reference.abs().max(1.0)
+}
+
+/// Trains `learner` on `env` until the run's budget `budget` (or until `stop_after` episodes
+/// have been recorded, counted from the run's start), returning the records of this call.
+pub fn train(
+    learner: &mut pamdp_linear::LinearLearner,
+    env: &mut dyn pamdp_core::Env,
+    budget: u64,
+    stop_after: Option<u64>,
+) -> Vec<pamdp_core::EpisodeRecord> {
+    use pamdp_core::Learner;
+    let mut records = Vec::new();
+    learner
+        .train(env, budget, &mut |record, _| {
+            records.push(*record);
+            if stop_after.is_some_and(|n| record.episode + 1 >= n) {
+                std::ops::ControlFlow::Break(())
+            } else {
+                std::ops::ControlFlow::Continue(())
+            }
+        })
+        .unwrap_or_else(|e| panic!("training failed: {e}"));
+    records
 }

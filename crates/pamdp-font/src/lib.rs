@@ -1,5 +1,9 @@
-//! The bundled DejaVu Sans font, registered with plotters' `ab_glyph` support once per process,
-//! so that drawing text needs no system font or library.
+//! # pamdp-font — the bundled DejaVu Sans font
+//!
+//! Registered with plotters' `ab_glyph` support once per process, so that drawing text (the
+//! episode pictures of `pamdp-render`, the figures of `pamdp-experiment`) needs no system font or
+//! library. The font's licence (Bitstream Vera, with the DejaVu changes in the public domain) is
+//! `assets/DejaVuSans-LICENSE.txt`.
 
 use std::sync::OnceLock;
 
@@ -9,7 +13,7 @@ use plotters::style::{FontStyle, register_font};
 pub const FONT_FAMILY: &str = "DejaVu Sans";
 
 /// The font file, compiled into the binary.
-const FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+const FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
 /// The bundled font could not be parsed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]

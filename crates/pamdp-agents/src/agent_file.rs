@@ -1,0 +1,276 @@
+//! Agent files: a training session saved as versioned, human-readable JSON — the preset it was
+//! built with, the learner's complete state (weights, step sizes, schedule position, pending
+//! updates, generator) and the session's streams — so that a loaded agent acts identically and
+//! goes on training exactly as if it had never stopped.
+//!
+//! ```text
+//! format            "pamdp-agent"
+//! format_version    2 (version 1, written before resuming existed, is still read)
+//! family            the learner family, e.g. "linear"
+//! pamdp_version     the version that wrote the file
+//! domain, variant   what the agent acts in (also in the preset)
+//! trained_episodes  the training episodes behind the weights
+//! preset            the complete definition (`pamdp presets NAME` shape)
+//! learner           the family's learner state (linear: omega, theta, episodes, rng, progress)
+//! session           seed, budget, and the training env's, evaluation env's and sampling streams
+//! ```
+//! Version 1 held `omega` and `theta` instead of `learner` and `session`: such a file loads as
+//! its weights at the start of the preset's schedule.
+
+use std::path::{Path, PathBuf};
+
+use pamdp_core::NoiseState;
+use pamdp_core::seed::Rng;
+use pamdp_domains::{Domain, Variant};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::files::write_atomically;
+use crate::preset::AgentPreset;
+
+/// The value of the `format` field of every agent file.
+pub const AGENT_FORMAT: &str = "pamdp-agent";
+/// The newest agent-file format version this build writes and reads.
+pub const AGENT_FORMAT_VERSION: u32 = 2;
+
+/// What an agent file holds of its learner.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SavedLearner {
+    /// A version-1 file: the weights only (`{"omega": …, "theta": …}`).
+    Weights(Value),
+    /// The learner's complete state and the session's streams.
+    State {
+        /// The family's learner state.
+        learner: Value,
+        /// The session's streams.
+        session: SessionState,
+    },
+}
+
+/// A session's streams and budget, as an agent file records them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SessionState {
+    /// The seed the session's streams were derived from.
+    pub seed: u64,
+    /// The budget the current run has met.
+    pub budget: u64,
+    /// The training environment's stream.
+    pub env: NoiseState,
+    /// The evaluation environment's stream.
+    pub eval_env: NoiseState,
+    /// The generator of sampled actions outside training.
+    pub sampling: Rng,
+}
+
+/// An agent file's contents.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AgentFile {
+    /// The pamdp version that wrote the file.
+    pub pamdp_version: String,
+    /// The learner family.
+    pub family: String,
+    /// The domain.
+    pub domain: Domain,
+    /// The variant.
+    pub variant: Variant,
+    /// The training episodes behind the weights.
+    pub trained_episodes: u64,
+    /// The complete preset definition.
+    pub preset: Value,
+    /// The learner.
+    pub learner: SavedLearner,
+}
+
+/// Version 2 on disk.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Version2 {
+    format: String,
+    format_version: u32,
+    family: String,
+    pamdp_version: String,
+    domain: Domain,
+    variant: Variant,
+    trained_episodes: u64,
+    preset: Value,
+    learner: Value,
+    session: SessionState,
+}
+
+/// Version 1 on disk.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Version1 {
+    #[serde(rename = "format")]
+    _format: String,
+    #[serde(rename = "format_version")]
+    _format_version: u32,
+    pamdp_version: String,
+    domain: Domain,
+    variant: Variant,
+    trained_episodes: u64,
+    preset: Value,
+    omega: Value,
+    theta: Value,
+}
+
+/// Why an agent file could not be written or used.
+#[derive(Debug, thiserror::Error)]
+pub enum AgentFileError {
+    /// Reading or writing failed.
+    #[error("{path}: {cause}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        cause: std::io::Error,
+    },
+    /// The file is not a usable agent file (corrupted, truncated, edited, another kind of file).
+    #[error("{path}: not a valid pamdp agent file: {message}")]
+    Malformed {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, with the field's path.
+        message: String,
+    },
+    /// The file was written by a newer pamdp.
+    #[error("{path}: agent format version {found} is newer than this pamdp reads (up to {supported}); upgrade pamdp")]
+    FutureVersion {
+        /// The file.
+        path: PathBuf,
+        /// Its version.
+        found: u32,
+        /// The newest this build reads.
+        supported: u32,
+    },
+    /// The agent is for another domain than the one asked for.
+    #[error("{path}: the agent was trained on {found}, not {expected}")]
+    WrongDomain {
+        /// The file.
+        path: PathBuf,
+        /// The domain asked for.
+        expected: Domain,
+        /// The file's domain.
+        found: Domain,
+    },
+}
+
+impl AgentFileError {
+    /// A [`AgentFileError::Malformed`] for `path` saying `message`.
+    pub fn malformed(path: &Path, message: impl std::fmt::Display) -> Self {
+        AgentFileError::Malformed { path: path.to_path_buf(), message: message.to_string() }
+    }
+}
+
+impl AgentFile {
+    /// The file of a session of `preset` after `trained_episodes` training episodes.
+    pub fn new(preset: &AgentPreset, trained_episodes: u64, learner: SavedLearner) -> Self {
+        Self {
+            pamdp_version: env!("CARGO_PKG_VERSION").to_owned(),
+            family: preset.family().name().to_owned(),
+            domain: preset.env().domain,
+            variant: preset.env().variant,
+            trained_episodes,
+            preset: preset.definition().clone(),
+            learner,
+        }
+    }
+
+    /// Reads an agent file and checks its format and version (a newer one is refused) and that it
+    /// has the fields of its version. Whether its contents fit together is checked when a session
+    /// is built from it.
+    pub fn load(path: &Path) -> Result<Self, AgentFileError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|cause| AgentFileError::Io { path: path.to_path_buf(), cause })?;
+        let value: Value = serde_json::from_str(&text).map_err(|e| AgentFileError::malformed(path, e))?;
+        Self::from_json(value, path)
+    }
+
+    /// An agent file's JSON `value` (see [`AgentFile::load`]); `path` names it in errors.
+    pub fn from_json(value: Value, path: &Path) -> Result<Self, AgentFileError> {
+        let malformed = |message: String| AgentFileError::malformed(path, message);
+        if value.get("format").and_then(Value::as_str) != Some(AGENT_FORMAT) {
+            return Err(malformed(format!("its `format` is not \"{AGENT_FORMAT}\"")));
+        }
+        let version = value.get("format_version").and_then(Value::as_u64);
+        let field_error = |e: serde_path_to_error::Error<serde_json::Error>| {
+            malformed(format!("field `{}`: {}", e.path(), e.inner()))
+        };
+        match version {
+            Some(v) if v > u64::from(AGENT_FORMAT_VERSION) => Err(AgentFileError::FutureVersion {
+                path: path.to_path_buf(),
+                found: u32::try_from(v).unwrap_or(u32::MAX),
+                supported: AGENT_FORMAT_VERSION,
+            }),
+            Some(1) => {
+                let v1: Version1 = serde_path_to_error::deserialize(value).map_err(field_error)?;
+                Ok(Self {
+                    pamdp_version: v1.pamdp_version,
+                    family: "linear".to_owned(),
+                    domain: v1.domain,
+                    variant: v1.variant,
+                    trained_episodes: v1.trained_episodes,
+                    preset: v1.preset,
+                    learner: SavedLearner::Weights(serde_json::json!({"omega": v1.omega, "theta": v1.theta})),
+                })
+            }
+            Some(2) => {
+                let v2: Version2 = serde_path_to_error::deserialize(value).map_err(field_error)?;
+                Ok(Self {
+                    pamdp_version: v2.pamdp_version,
+                    family: v2.family,
+                    domain: v2.domain,
+                    variant: v2.variant,
+                    trained_episodes: v2.trained_episodes,
+                    preset: v2.preset,
+                    learner: SavedLearner::State { learner: v2.learner, session: v2.session },
+                })
+            }
+            Some(v) => Err(malformed(format!("`format_version` {v} does not exist (the versions are 1 and 2)"))),
+            None => Err(malformed("`format_version` is missing or not an integer".into())),
+        }
+    }
+
+    /// Writes the file atomically, pretty-printed, in the current format version. A file loaded
+    /// from version 1 (weights only) cannot be written: build a session from it and save that.
+    pub fn save(&self, path: &Path) -> Result<(), AgentFileError> {
+        let text =
+            serde_json::to_string_pretty(&self.to_json(path)?).map_err(|e| AgentFileError::malformed(path, e))?;
+        write_atomically(path, |out| {
+            out.write_all(text.as_bytes())?;
+            out.write_all(b"\n")
+        })
+        .map_err(|e| AgentFileError::Io { path: e.path, cause: e.cause })
+    }
+
+    /// The file's contents in the current format version, as JSON; `path` names the file in
+    /// errors.
+    pub fn to_json(&self, path: &Path) -> Result<Value, AgentFileError> {
+        let SavedLearner::State { learner, session } = &self.learner else {
+            return Err(AgentFileError::malformed(path, "a version-1 file's weights are saved through a session"));
+        };
+        let v2 = Version2 {
+            format: AGENT_FORMAT.to_owned(),
+            format_version: AGENT_FORMAT_VERSION,
+            family: self.family.clone(),
+            pamdp_version: self.pamdp_version.clone(),
+            domain: self.domain,
+            variant: self.variant,
+            trained_episodes: self.trained_episodes,
+            preset: self.preset.clone(),
+            learner: learner.clone(),
+            session: session.clone(),
+        };
+        serde_json::to_value(v2).map_err(|e| AgentFileError::malformed(path, e))
+    }
+
+    /// Checks that the agent is for `domain`; `path` names the file in the error.
+    pub fn expect_domain(&self, domain: Domain, path: &Path) -> Result<(), AgentFileError> {
+        if self.domain == domain {
+            Ok(())
+        } else {
+            Err(AgentFileError::WrongDomain { path: path.to_path_buf(), expected: domain, found: self.domain })
+        }
+    }
+}

@@ -1,0 +1,90 @@
+//! `pamdp train --resume`: for every preset, 10 000 episodes saved and resumed for 10 000 more give
+//! byte for byte the episodes (`--out`) and the saved agent (`--save`) of 20 000 in one go; and a
+//! resume asks for a consistent command line.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn pamdp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pamdp")).args(args).output().expect("the pamdp binary runs")
+}
+
+fn train(dir: &Path, stem: &str, start: &[&str], episodes: u64) {
+    let (csv, agent) = (dir.join(format!("{stem}.csv")), dir.join(format!("{stem}.json")));
+    let episodes = episodes.to_string();
+    let mut args = vec!["train"];
+    args.extend_from_slice(start);
+    args.extend(["--episodes", &episodes, "--out", csv.to_str().unwrap(), "--save", agent.to_str().unwrap()]);
+    let out = pamdp(&args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// The CSV's data rows.
+fn rows(path: &Path) -> Vec<String> {
+    std::fs::read_to_string(path).unwrap().lines().skip(1).map(str::to_owned).collect()
+}
+
+fn check(preset: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    train(d, "whole", &["--preset", preset, "--seed", "3"], 20_000);
+    train(d, "first", &["--preset", preset, "--seed", "3"], 10_000);
+    let first = d.join("first.json");
+    train(d, "second", &["--resume", first.to_str().unwrap()], 10_000);
+    let mut halves = rows(&d.join("first.csv"));
+    halves.extend(rows(&d.join("second.csv")));
+    let whole = rows(&d.join("whole.csv"));
+    assert_eq!(halves.len(), whole.len(), "{preset}: episodes");
+    assert!(halves == whole, "{preset}: the resumed episodes differ from the run in one go");
+    let (second, whole) = (std::fs::read(d.join("second.json")).unwrap(), std::fs::read(d.join("whole.json")).unwrap());
+    assert!(second == whole, "{preset}: the resumed agent differs from the run in one go");
+}
+
+macro_rules! resumes {
+    ($($test:ident => $preset:literal),+ $(,)?) => {
+        $(
+            #[test]
+            fn $test() {
+                check($preset);
+            }
+        )+
+    };
+}
+
+resumes! {
+    goal_qpamdp1_orig => "goal-qpamdp1-orig",
+    goal_qpamdp_inf_orig => "goal-qpamdp-inf-orig",
+    goal_direct_enac_orig => "goal-direct-enac-orig",
+    goal_fixed_sarsa_orig => "goal-fixed-sarsa-orig",
+    goal_qpamdp_mpdqn => "goal-qpamdp-mpdqn",
+    platform_qpamdp1_orig => "platform-qpamdp1-orig",
+    platform_qpamdp_inf_orig => "platform-qpamdp-inf-orig",
+    platform_direct_enac_orig => "platform-direct-enac-orig",
+    platform_fixed_sarsa_orig => "platform-fixed-sarsa-orig",
+    platform_qpamdp_mpdqn => "platform-qpamdp-mpdqn",
+    platform_qpamdp1_orig_2015 => "platform-qpamdp1-orig-2015",
+    platform_qpamdp_inf_orig_2015 => "platform-qpamdp-inf-orig-2015",
+}
+
+#[test]
+fn every_preset_has_a_resume_test() {
+    let listed = pamdp(&["presets"]);
+    let presets: Vec<String> = String::from_utf8_lossy(&listed.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
+        .collect();
+    let source = include_str!("resume.rs");
+    for preset in presets {
+        assert!(source.contains(&format!("=> \"{preset}\"")), "{preset} has no resume test");
+    }
+}
+
+#[test]
+fn a_resume_takes_its_seed_from_the_file_and_refuses_a_missing_one() {
+    let out = pamdp(&["train", "--resume", "agent.json", "--seed", "3"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--seed"), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = pamdp(&["train", "--resume", "no-such-agent.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-agent.json"));
+}
