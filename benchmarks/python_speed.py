@@ -116,27 +116,53 @@ def main() -> None:
         reference = REFERENCE_DECISIONS_PER_SECOND[name]
         rate = single_env(env_id, args.seconds, sample_from_space=False)
         sampled = single_env(env_id, args.seconds, sample_from_space=True)
-        results.append({"case": f"{env_id} gym.make, pre-drawn random actions", "decisions_per_s": rate,
-                        "x_reference": rate / reference})
-        results.append({"case": f"{env_id} gym.make, env.action_space.sample() each step",
-                        "decisions_per_s": sampled, "x_reference": sampled / reference})
+        results.append(
+            {
+                "case": f"{env_id} gym.make, pre-drawn random actions",
+                "decisions_per_s": rate,
+                "x_reference": rate / reference,
+            }
+        )
+        results.append(
+            {
+                "case": f"{env_id} gym.make, env.action_space.sample() each step",
+                "decisions_per_s": sampled,
+                "x_reference": sampled / reference,
+            }
+        )
         for num_envs in (64, 256, 1024):
             decisions, steps = vector_env(env_id, num_envs, args.seconds)
-            results.append({"case": f"{env_id} gym.make_vec num_envs={num_envs}, one thread",
-                            "decisions_per_s": decisions, "env_steps_per_s": steps,
-                            "x_reference": decisions / reference})
+            results.append(
+                {
+                    "case": f"{env_id} gym.make_vec num_envs={num_envs}, one thread",
+                    "decisions_per_s": decisions,
+                    "env_steps_per_s": steps,
+                    "x_reference": decisions / reference,
+                }
+            )
         cores = os.cpu_count() or 1
         if cores > 1:
             decisions, steps = vector_env(env_id, 1024, args.seconds, threads=cores)
-            results.append({"case": f"{env_id} gym.make_vec num_envs=1024, num_threads={cores}",
-                            "decisions_per_s": decisions, "env_steps_per_s": steps,
-                            "x_reference_per_core": decisions / reference / cores})
+            results.append(
+                {
+                    "case": f"{env_id} gym.make_vec num_envs=1024, num_threads={cores}",
+                    "decisions_per_s": decisions,
+                    "env_steps_per_s": steps,
+                    "x_reference_per_core": decisions / reference / cores,
+                }
+            )
     if not args.skip_learn:
         for preset in LEARN_PRESETS:
             python = min(learn_from_python(preset) for _ in range(args.repeats))
             cli = min(learn_from_the_cli(preset) for _ in range(args.repeats))
-            results.append({"case": f"learn {preset}, {LEARN_EPISODES} episodes", "python_s": python,
-                            "cli_s": cli, "python_over_cli": python / cli})
+            results.append(
+                {
+                    "case": f"learn {preset}, {LEARN_EPISODES} episodes",
+                    "python_s": python,
+                    "cli_s": cli,
+                    "python_over_cli": python / cli,
+                }
+            )
     for row in results:
         print(json.dumps(row), file=sys.stdout)
 

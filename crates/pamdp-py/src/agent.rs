@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyTypeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -37,6 +37,29 @@ pub fn resolve_preset(name: &str, overrides_json: Option<&str>) -> PyResult<Agen
             PyValueError::new_err(format!("invalid override {err}"))
         }
     })
+}
+
+/// Every built-in preset, in `pamdp presets` order, as a dict: `name`, `description`,
+/// `family`, `algorithm`, `domain`, `variant`, `episodes` (its default budget) and
+/// `min_episodes` (the shortest run that reaches the algorithm's first update).
+#[pyfunction]
+pub fn presets(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    registry::preset_names()
+        .map(|name| {
+            let preset = AgentPreset::builtin(name).map_err(preset_error)?;
+            let env = preset.env();
+            let dict = PyDict::new(py);
+            dict.set_item("name", preset.name())?;
+            dict.set_item("description", preset.description())?;
+            dict.set_item("family", preset.family().name())?;
+            dict.set_item("algorithm", preset.algorithm())?;
+            dict.set_item("domain", env.domain.as_str())?;
+            dict.set_item("variant", env.variant.as_str())?;
+            dict.set_item("episodes", preset.episodes())?;
+            dict.set_item("min_episodes", preset.min_episodes())?;
+            Ok(dict)
+        })
+        .collect()
 }
 
 /// A learner with its environments and streams (no stable-baselines3 API: see `pamdp.agents`).
@@ -75,6 +98,7 @@ impl CoreAgent {
 
     /// Trains `episodes` episodes with the GIL released and returns their record columns:
     /// `episode`, `phase` (a numpy array of str), `return`, `success`, `decisions`, `frames`.
+    /// A run that ends before the algorithm's first update gets a `UserWarning`.
     /// With `reset`, a new run starts on the current weights (schedule and episode count from
     /// the start); without, the current run goes on as if trained in one call. `callback(record)`
     /// runs after every episode: returning `False` stops training, an exception stops it and is
@@ -95,6 +119,10 @@ impl CoreAgent {
         }
         if reset {
             self.session.restart();
+        }
+        if let Err(short) = self.session.preset().check_budget(self.session.budget().saturating_add(episodes)) {
+            let message = format!("{}; learn(…, reset_num_timesteps=False) continues the run", short.message);
+            PyErr::warn(py, &py.get_type::<PyUserWarning>(), &std::ffi::CString::new(message)?, 1)?;
         }
         let mut sink = PySink::new(callback, progress, episodes);
         let mut records: Vec<EpisodeRecord> =

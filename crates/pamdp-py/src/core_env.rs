@@ -1,5 +1,6 @@
 //! `pamdp._core.CoreEnv`: one simulator as Python sees it. The Gymnasium classes in
-//! `python/pamdp/envs.py` hold one and add the spaces, seeding and action parsing.
+//! `python/pamdp/envs.py` hold one and add the spaces and seeding; the actions they
+//! receive are read here ([`crate::actions`]).
 
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyValueError;

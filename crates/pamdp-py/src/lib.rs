@@ -4,7 +4,7 @@
 //! with seeded, zero or recorded noise and RGB rendering; [`vector::CoreVecEnv`], N copies
 //! stepped in one call ([`batch`] holds its logic); [`actions`], the one reader of Python actions
 //! for both; [`agent::CoreAgent`], a training session of any learner, trained and queried from
-//! Python; [`experiment::run_experiment`], `pamdp run` from Python; and the exceptions of
+//! Python, and [`agent::presets`], the built-in presets; [`experiment::run_experiment`], `pamdp run` from Python; and the exceptions of
 //! [`errors`].
 //! The Gymnasium environments and the stable-baselines3-style agents themselves are pure
 //! Python (`python/pamdp/envs.py`, `python/pamdp/agents.py`), because a `#[pyclass]` cannot
@@ -30,6 +30,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vector::CoreVecEnv>()?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add_class::<agent::CoreAgent>()?;
+    m.add_function(wrap_pyfunction!(agent::presets, m)?)?;
     m.add("Error", py.get_type::<errors::Error>())?;
     m.add("ResetNeeded", py.get_type::<errors::ResetNeeded>())?;
     m.add("ReplayMismatch", py.get_type::<errors::ReplayMismatch>())?;

@@ -2,7 +2,7 @@
 
 import json
 import math
-import time
+import warnings
 from pathlib import Path
 
 import gymnasium as gym
@@ -12,7 +12,6 @@ from conftest import make
 
 import pamdp
 from pamdp import _core
-from pamdp.agents import ENV_VARIANTS
 
 COLUMNS = {"episode", "phase", "return", "success", "decisions", "frames"}
 
@@ -28,8 +27,8 @@ COLUMNS = {"episode", "phase", "return", "success", "decisions", "frames"}
         (pamdp.QPAMDP, "pamdp/Goal-v0", {}, "goal-qpamdp-mpdqn"),
         (pamdp.QPAMDP, "pamdp/Platform-v0", {"k": math.inf}, "platform-qpamdp-mpdqn"),
         (pamdp.QPAMDP, None, {}, "platform-qpamdp-mpdqn"),
-        (pamdp.EnacDirect, "pamdp/Goal-orig-v0", {}, "goal-enac-orig"),
-        (pamdp.EnacDirect, "pamdp/Platform-orig-v0", {}, "platform-enac-orig"),
+        (pamdp.DirectEnac, "pamdp/Goal-orig-v0", {}, "goal-direct-enac-orig"),
+        (pamdp.DirectEnac, "pamdp/Platform-orig-v0", {}, "platform-direct-enac-orig"),
         (pamdp.FixedSarsa, "pamdp/Goal-orig-v0", {}, "goal-fixed-sarsa-orig"),
         (pamdp.FixedSarsa, "pamdp/Platform-orig-v0", {}, "platform-fixed-sarsa-orig"),
     ],
@@ -48,8 +47,21 @@ def test_an_environment_made_from_an_id_selects_like_the_id(env_id):
     assert pamdp.QPAMDP(make(env_id).unwrapped).env_id == env_id
 
 
-def test_the_agents_know_every_registered_id():
-    assert set(ENV_VARIANTS) == set(pamdp.ENV_IDS)
+def test_every_registered_id_gets_an_agent_for_that_environment(env_id):
+    agent = pamdp.QPAMDP(env_id)
+    assert agent.env_id == env_id
+    env = make(env_id).unwrapped
+    assert (agent.core.domain, agent.core.variant) == (env.core.domain, env.core.variant)
+    obs, _ = env.reset(seed=0)
+    assert agent.core.observation_dim == obs.shape[0]
+    assert agent.core.param_dims == [box.shape[0] for box in env.action_space[1]]
+
+
+def test_the_earlier_names_keep_working():
+    assert pamdp.EnacDirect is pamdp.DirectEnac
+    for old, new in [("goal-enac-orig", "goal-direct-enac-orig"), ("platform-enac-orig", "platform-direct-enac-orig")]:
+        agent = pamdp.EnacDirect(preset=old)
+        assert isinstance(agent, pamdp.DirectEnac) and agent.preset_name == new
 
 
 @pytest.mark.parametrize(
@@ -58,16 +70,17 @@ def test_the_agents_know_every_registered_id():
         (lambda: pamdp.QPAMDP("pamdp/Goal-v0", k=1), ValueError, "no Q-PAMDP.1. preset for the gym port"),
         (lambda: pamdp.QPAMDP("pamdp/Goal-orig-v0", k=2), ValueError, "k must be 1 or math.inf"),
         (lambda: pamdp.QPAMDP(k=1, preset="goal-qpamdp1-orig"), ValueError, "k or preset"),
-        (lambda: pamdp.EnacDirect("pamdp/Platform-v0"), ValueError, "original variants"),
-        (lambda: pamdp.FixedSarsa("pamdp/Goal-v0"), ValueError, "pamdp/Goal-orig-v0"),
+        (lambda: pamdp.DirectEnac("pamdp/Platform-v0"), ValueError, "original variants"),
+        (lambda: pamdp.FixedSarsa("pamdp/Goal-v0"), ValueError, "original variants, not the gym port of goal"),
         (lambda: pamdp.FixedSarsa(), ValueError, "original variants"),
         (lambda: pamdp.QPAMDP("pamdp/Soccer-v0"), ValueError, "unknown environment"),
         (lambda: pamdp.QPAMDP(42), TypeError, "environment id"),
         (lambda: pamdp.QPAMDP(preset="goal-qpamdp-7"), ValueError, "unknown preset .* goal-qpamdp1-orig"),
-        (lambda: pamdp.QPAMDP(preset="goal-enac-orig"), ValueError, "direct-enac .* use EnacDirect"),
+        (lambda: pamdp.QPAMDP(preset="goal-direct-enac-orig"), ValueError, "direct-enac .* use DirectEnac"),
         (lambda: pamdp.FixedSarsa(preset="platform-qpamdp1-orig"), ValueError, "use QPAMDP"),
         (lambda: pamdp.QPAMDP("pamdp/Goal-orig-v0", preset="platform-qpamdp1-orig"), ValueError, "is for"),
         (lambda: pamdp.QPAMDP(seed=-1), ValueError, "seed"),
+        (lambda: pamdp.QPAMDP(seed=2**64), ValueError, r"seed must lie in \[0, 2\*\*64\)"),
         (lambda: pamdp.QPAMDP(seed=1.5), TypeError, "seed"),
     ],
 )
@@ -137,8 +150,8 @@ def test_learn_save_load_predict_round_trip(tmp_path):
     actions = greedy_actions(agent, seen)
     assert greedy_actions(loaded, seen) == actions
     assert len({index for index, _ in actions}) > 1, "the trained agent uses more than one action"
-    record = loaded.learn(300)
-    assert record["episode"][0] == 400 and loaded.trained_episodes == 700
+    record = loaded.learn(300, reset_num_timesteps=False).history
+    assert record["episode"][0] == 400 and loaded.trained_episodes == 700 and loaded.num_timesteps == 700
     assert isinstance(pamdp.load_agent(str(path)), pamdp.QPAMDP)
 
 
@@ -155,7 +168,7 @@ def test_predict_gives_actions_the_environment_steps_in_both_formats():
 
 def test_a_batch_of_observations_gives_zero_padded_rows():
     agent = pamdp.QPAMDP("pamdp/Goal-orig-v0", algorithm={"schedule": {"init_episodes": 200}})
-    agent.learn(300)
+    assert agent.learn(300) is agent
     seen = observations("pamdp/Goal-orig-v0", 20)
     (indices, params), _ = agent.predict(np.stack(seen))
     assert indices.dtype == np.int64 and indices.shape == (20,) and params.shape == (20, 2)
@@ -206,8 +219,8 @@ def test_a_short_training_beats_the_untrained_greedy_policy(cls, env_id, episode
 
 def test_the_record_has_the_documented_columns():
     agent = pamdp.QPAMDP("pamdp/Platform-orig-v0", algorithm={"schedule": {"init_episodes": 100}})
-    record = agent.learn(200)  # 100 init, 50 eNAC rollouts, 10 relearn, 40 of the next batch
-    assert set(record) == COLUMNS and agent.history is record
+    record = agent.learn(200).history  # 100 init, 50 eNAC rollouts, 10 relearn, 40 of the next batch
+    assert set(record) == COLUMNS
     dtypes = {name: column.dtype.kind for name, column in record.items()}
     assert dtypes == {"episode": "i", "phase": "U", "return": "f", "success": "b", "decisions": "i", "frames": "i"}
     assert all(len(column) == 200 for column in record.values())
@@ -219,7 +232,7 @@ def test_the_record_has_the_documented_columns():
 
 def test_same_seed_same_records_and_another_seed_others():
     def record(seed):
-        return pamdp.FixedSarsa("pamdp/Goal-orig-v0", seed=seed).learn(300)
+        return pamdp.FixedSarsa("pamdp/Goal-orig-v0", seed=seed).learn(300).history
 
     first, again, other = record(4), record(4), record(5)
     assert all(np.array_equal(first[c], again[c]) for c in COLUMNS)
@@ -234,14 +247,16 @@ def test_the_callback_sees_every_episode_and_false_stops():
         return row["episode"] < 9
 
     agent = pamdp.FixedSarsa("pamdp/Platform-orig-v0")
-    record = agent.learn(100, callback=callback)
+    record = agent.learn(100, callback=callback).history
     assert len(record["episode"]) == len(rows) == 10 == agent.trained_episodes
-    assert set(rows[0]) == COLUMNS and rows[0]["phase"] == "sarsa"
+    assert set(rows[0]) == COLUMNS and rows[0]["phase"] == "fixed-sarsa"
     assert [row["return"] for row in rows] == record["return"].tolist()
     assert rows[-1]["episode"] == 9 and isinstance(rows[-1]["success"], bool)
-    assert len(agent.learn(20, callback=lambda row: None)["episode"]) == 20, "None goes on"
-    assert agent.learn(5, callback=lambda row: rows.append(row))["episode"][0] == 30
-    assert rows[-1]["episode"] == 34, "rows count on over calls"
+    assert len(agent.learn(20, callback=lambda row: None).history["episode"]) == 20, "None goes on"
+    assert agent.learn(5, callback=rows.append, reset_num_timesteps=False).history["episode"][0] == 20
+    assert rows[-1]["episode"] == 24, "rows count on within a run"
+    assert agent.learn(5, callback=rows.append).history["episode"][0] == 0 and rows[-1]["episode"] == 4
+    assert agent.trained_episodes == 40, "the trained episodes count over runs"
 
 
 def test_an_exception_in_the_callback_propagates_and_keeps_the_episodes():
@@ -255,7 +270,7 @@ def test_an_exception_in_the_callback_propagates_and_keeps_the_episodes():
     agent = pamdp.FixedSarsa("pamdp/Goal-orig-v0")
     with pytest.raises(Stop, match="from the callback"):
         agent.learn(100, callback=callback)
-    assert agent.trained_episodes == 5 and agent.history is None
+    assert agent.trained_episodes == 5 and agent.history is None, "no record of a call that raised"
     with pytest.raises(TypeError, match="callable"):
         agent.learn(10, callback=3)
 
@@ -268,19 +283,17 @@ def test_a_callback_cannot_use_the_agent_while_it_trains():
 
 
 def test_ctrl_c_interrupts_training_without_a_callback(sigint_after):
-    budget = 1_000_000  # about 10 s uninterrupted (a signal seen only after `learn` would still raise)
+    budget = 100_000_000  # many minutes uninterrupted: stopping short of it shows the signal was seen in training
     agent = pamdp.FixedSarsa("pamdp/Platform-orig-v0")
-    start = time.monotonic()
     sigint_after(0.2)
     with pytest.raises(KeyboardInterrupt):
         agent.learn(budget)
-    assert time.monotonic() - start < 2.0
     assert 0 < agent.trained_episodes < budget
 
 
 def test_missing_and_corrupt_files(tmp_path):
     missing = tmp_path / "missing.json"
-    with pytest.raises(FileNotFoundError, match="missing.json") as err:
+    with pytest.raises(FileNotFoundError, match=r"missing\.json") as err:
         pamdp.QPAMDP.load(missing)
     assert err.value.filename == str(missing)
     corrupt = tmp_path / "corrupt.json"
@@ -288,8 +301,12 @@ def test_missing_and_corrupt_files(tmp_path):
     with pytest.raises(pamdp.AgentFileError, match="not a valid pamdp agent file"):
         pamdp.load_agent(corrupt)
     assert issubclass(pamdp.AgentFileError, pamdp.Error)
-    with pytest.raises(FileNotFoundError):
-        pamdp.FixedSarsa("pamdp/Goal-orig-v0").save(tmp_path / "no-such-dir" / "agent.json")
+    agent = pamdp.FixedSarsa("pamdp/Goal-orig-v0")
+    agent.save(tmp_path / "new-dir" / "agent.json")  # the directory is created, as stable-baselines3 does
+    assert pamdp.load_agent(tmp_path / "new-dir" / "agent.json").preset == agent.preset
+    (tmp_path / "a-file").write_text("")
+    with pytest.raises(OSError, match="a-file"):
+        agent.save(tmp_path / "a-file" / "agent.json")
 
 
 def test_a_file_from_a_newer_pamdp_is_an_agent_file_error(tmp_path):
@@ -312,7 +329,7 @@ def test_an_agent_of_another_algorithm_is_refused(tmp_path):
 @pytest.mark.parametrize(
     ("observation", "error", "message"),
     [
-        (np.zeros(3), ValueError, "3 values.*have 14"),
+        (np.zeros(3), ValueError, "3 values, but the policy reads 14"),
         (np.zeros((2, 5)), ValueError, "5 columns.*14"),
         (np.zeros((2, 2, 14)), ValueError, "3 dimensions"),
         (np.full(14, np.nan), ValueError, "finite"),
@@ -328,24 +345,31 @@ def test_bad_observations_raise(observation, error, message):
 
 
 @pytest.mark.parametrize(
-    ("cls", "episodes", "error", "message"),
-    [
-        (pamdp.FixedSarsa, 0, ValueError, "0 training episodes are fewer than the 1"),
-        (pamdp.QPAMDP, 2049, ValueError, "fewer than the 2050"),
-        (pamdp.QPAMDP, -1, ValueError, "negative"),
-        (pamdp.QPAMDP, 10.0, TypeError, "integer"),
-    ],
+    ("episodes", "error", "message"),
+    [(-1, ValueError, "negative"), (10.0, TypeError, "integer"), (True, TypeError, "integer")],
 )
-def test_impossible_budgets_raise(cls, episodes, error, message):
-    agent = cls("pamdp/Goal-orig-v0")
+def test_impossible_budgets_raise(episodes, error, message):
+    agent = pamdp.QPAMDP("pamdp/Goal-orig-v0")
     with pytest.raises(error, match=message):
         agent.learn(episodes)
     assert agent.trained_episodes == 0
 
 
+def test_a_run_too_short_for_an_update_warns_and_trains():
+    agent = pamdp.QPAMDP("pamdp/Goal-orig-v0")
+    with pytest.warns(UserWarning, match="fewer than the 2050.*reset_num_timesteps=False"):
+        agent.learn(30)
+    assert agent.trained_episodes == 30 and (agent.history["phase"] == "init").all()
+    with pytest.warns(UserWarning, match="fewer than the 2050"):
+        agent.learn(30, reset_num_timesteps=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        agent.learn(2000, reset_num_timesteps=False)  # 2060 episodes: the run reaches its first update
+
+
 def test_a_non_finite_td_error_is_a_training_error():
     agent = pamdp.FixedSarsa("pamdp/Goal-orig-v0", algorithm={"sarsa": {"alpha": {"alpha0": 1e308}}})
-    with pytest.raises(pamdp.TrainingError, match="non-finite"):
+    with pytest.raises(pamdp.TrainingError, match=r"Sarsa.*update failed: the TD error δ = NaN is not finite"):
         agent.learn(1000)
     assert issubclass(pamdp.TrainingError, pamdp.Error)
 
@@ -354,7 +378,10 @@ def test_the_core_agent_matches_the_stubbed_names():
     core = _core.CoreAgent("platform-qpamdp-mpdqn", seed=3)
     assert (core.algorithm, core.domain, core.variant, core.seed) == ("qpamdp", "platform", "gym-port", 3)
     assert (core.observation_dim, core.num_actions, core.param_dims) == (9, 3, [1, 1, 1])
-    assert core.omega.shape == (3, 2401) and [len(t) for t in core.theta] == [10, 10, 10]
+    weights = core.weights
+    assert set(weights) == {"omega", "theta[0]", "theta[1]", "theta[2]"} and core.family == "linear"
+    assert weights["omega"].shape == (3, 2401) and [weights[f"theta[{a}]"].shape for a in range(3)] == [(10,)] * 3
+    assert _core.CoreAgent.preset_for("fixed-sarsa", "goal", "original") == "goal-fixed-sarsa-orig"
 
 
 def test_render_episode_writes_the_pictures_of_a_trained_agents_episode(tmp_path):
@@ -371,3 +398,53 @@ def test_render_episode_writes_the_pictures_of_a_trained_agents_episode(tmp_path
     assert len(rows) == result["frames"] + 1, "a header and one row per frame, the initial state included"
     with pytest.raises(ValueError, match="too small"):
         agent.render_episode(tmp_path / "tiny", size=(4, 4))
+
+
+PRESETS = pamdp.presets()
+
+
+def agent_of(preset, seed=7):
+    cls = next(cls for cls in pamdp.agents.AGENT_CLASSES if cls.ALGORITHM == preset["algorithm"])
+    return cls(preset=preset["name"], seed=seed)
+
+
+def assert_same_training(one, other):
+    """Two agents trained alike: the same weights, counters and greedy actions."""
+    assert (one.trained_episodes, one.num_timesteps) == (other.trained_episodes, other.num_timesteps)
+    for name, values in one.weights.items():
+        np.testing.assert_array_equal(values, other.weights[name], err_msg=name)
+    seen = observations(one.env_id, 20)
+    assert greedy_actions(one, seen) == greedy_actions(other, seen)
+
+
+@pytest.mark.parametrize("preset", PRESETS, ids=[p["name"] for p in PRESETS])
+def test_learning_in_two_calls_equals_learning_in_one(preset, tmp_path):
+    first = preset["min_episodes"] + 37  # past the first update, in the middle of a phase (the
+    # gym-port presets finish an eNAC batch past a budget, as MP-DQN does: the first call may run more)
+    more = 2000
+    whole = agent_of(preset).learn(first + more)
+    split = agent_of(preset).learn(first)
+    before = split.history
+    split.learn(more, reset_num_timesteps=False)
+    for column in COLUMNS:
+        np.testing.assert_array_equal(np.concatenate([before[column], split.history[column]]), whole.history[column])
+    assert_same_training(split, whole)
+
+    resumed = agent_of(preset).learn(first)
+    resumed.save(tmp_path / "half.json")
+    resumed = pamdp.load_agent(tmp_path / "half.json").learn(more, reset_num_timesteps=False)
+    np.testing.assert_array_equal(resumed.history["return"], whole.history["return"][len(before["return"]) :])
+    assert_same_training(resumed, whole)
+    resumed.save(tmp_path / "resumed.json")
+    whole.save(tmp_path / "whole.json")
+    assert (tmp_path / "resumed.json").read_bytes() == (tmp_path / "whole.json").read_bytes()
+
+
+def test_the_preset_list_matches_the_classes_and_the_environments():
+    names = [p["name"] for p in PRESETS]
+    assert len(names) == len(set(names)) and "goal-qpamdp1-orig" in names
+    for preset in PRESETS:
+        agent = agent_of(preset)
+        assert (agent.preset_name, agent.env_id) == (preset["name"], preset["env_id"])
+        assert agent.preset["episodes"] == preset["episodes"] and preset["family"] == agent.core.family
+        assert 1 <= preset["min_episodes"] <= preset["episodes"]

@@ -96,7 +96,11 @@ def test_both_action_forms_are_accepted_whatever_the_space():
     tuple_env, oneof_env = make("pamdp/Platform-v0"), make("pamdp/Platform-v0", action_format="oneof")
     per_action = (np.array([3.0]), np.array([300.0]), np.array([100.0]))
     results = []
-    for env, action in [(tuple_env, (1, per_action)), (oneof_env, (1, np.array([300.0]))), (oneof_env, (1, per_action))]:
+    for env, action in [
+        (tuple_env, (1, per_action)),
+        (oneof_env, (1, np.array([300.0]))),
+        (oneof_env, (1, per_action)),
+    ]:
         env.reset(seed=2)
         obs, reward, terminated, truncated, _ = env.step(action)
         results.append((obs.tolist(), reward, terminated, truncated))
@@ -112,10 +116,11 @@ def test_the_time_limit_truncates_without_terminating():
 
 def test_golden_files_cover_both_ends_of_time():
     import json
+
     from test_golden import GOLDEN
 
-    goal = [json.loads(line) for line in open(GOLDEN / "goal.jsonl", encoding="utf-8")]
-    platform = [json.loads(line) for line in open(GOLDEN / "platform.jsonl", encoding="utf-8")]
+    goal = [json.loads(line) for line in (GOLDEN / "goal.jsonl").read_text(encoding="utf-8").splitlines()]
+    platform = [json.loads(line) for line in (GOLDEN / "platform.jsonl").read_text(encoding="utf-8").splitlines()]
     # Replayed in test_golden: Goal's 100th decision ends the episode as terminated, Platform's
     # 200-step limit as truncated.
     assert any(e["outcome"] == "timeout" and e["n_steps"] == 100 for e in goal)
@@ -150,3 +155,21 @@ def test_render_without_a_render_mode_returns_none():
     env.reset(seed=0)
     with pytest.warns(UserWarning, match="render_mode"):
         assert env.unwrapped.render() is None
+
+
+def test_seeds_are_the_cores_u64_range(env_id):
+    env = make(env_id)
+    top, _ = env.reset(seed=2**64 - 1)
+    core = pamdp._core.CoreEnv(*pamdp.ENV_VARIANTS[env_id])
+    np.testing.assert_array_equal(top, core.reset(2**64 - 1))
+    for bad in (2**64, -1):
+        with pytest.raises(ValueError, match=r"seed must lie in \[0, 2\*\*64\)"):
+            env.reset(seed=bad)
+    with pytest.raises(TypeError, match="seed must be an integer"):
+        env.reset(seed=1.0)
+
+
+def test_unseeded_first_resets_draw_from_the_whole_range():
+    rng = np.random.default_rng(0)
+    draws = [pamdp.seeds.draw_seed(rng) for _ in range(200)]
+    assert all(0 <= d < pamdp.SEED_LIMIT for d in draws) and max(draws) >= 2**63

@@ -41,7 +41,9 @@ def test_results_do_not_depend_on_jobs_and_a_second_call_resumes(tmp_path):
     np.testing.assert_array_equal(one["curve"]["cumulative_mean"], two["curve"]["cumulative_mean"])
     again = pamdp.run_experiment(SMALL, tmp_path / "a")
     assert again["computed"] == [] and again["skipped"] == [0, 1, 2]
-    assert (tmp_path / "a" / "runs" / "run-000.csv").read_bytes() == (tmp_path / "b" / "runs" / "run-000.csv").read_bytes()
+    assert (tmp_path / "a" / "runs" / "run-000.csv").read_bytes() == (
+        tmp_path / "b" / "runs" / "run-000.csv"
+    ).read_bytes()
 
 
 def test_a_config_file_with_overrides_from_the_call(tmp_path):
@@ -70,7 +72,7 @@ def test_bad_configs_raise_clear_errors(tmp_path, config, error, message):
 
 
 def test_a_missing_file_and_a_directory_of_another_config(tmp_path):
-    with pytest.raises(FileNotFoundError, match="nowhere.toml"):
+    with pytest.raises(FileNotFoundError, match=r"nowhere\.toml"):
         pamdp.run_experiment(tmp_path / "nowhere.toml")
     pamdp.run_experiment(SMALL, tmp_path / "d", jobs=2)
     other = {**SMALL, "seed": 6}

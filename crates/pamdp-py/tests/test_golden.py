@@ -1,4 +1,5 @@
-"""The Python environments replay the bundled golden episodes (golden-format.md) to 1e-6.
+"""The Python environments replay the bundled golden episodes (``docs/domains.md`` §4) to the
+comparison rule of the Rust checker, ``|got − expected| ≤ 1e-6 + 1e-6·|expected|`` (§4.8).
 
 Each episode starts from its recorded ``initial_state`` through ``reset_to_state`` with its
 recorded noise draws (or the noise-free dynamics), and is stepped with ``params_in`` through
@@ -9,17 +10,15 @@ parameter vector and end flag must match.
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import make
 
+import pamdp
+
 GOLDEN = Path(__file__).resolve().parents[3] / "data" / "golden"
 TOLERANCE = 1e-6
-ENV_IDS = {
-    ("goal", "gym-port"): "pamdp/Goal-v0",
-    ("goal", "original"): "pamdp/Goal-orig-v0",
-    ("platform", "gym-port"): "pamdp/Platform-v0",
-    ("platform", "original"): "pamdp/Platform-orig-v0",
-}
+"""Both the relative and the absolute tolerance (numpy's ``isclose`` rule is the checker's)."""
 
 
 def episodes(domain):
@@ -28,10 +27,13 @@ def episodes(domain):
 
 
 def assert_close(got, expected, what):
-    got, expected = list(got), list(expected)
-    assert len(got) == len(expected), f"{what}: {len(got)} values, expected {len(expected)}"
-    for i, (g, e) in enumerate(zip(got, expected)):
-        assert abs(g - e) <= TOLERANCE * max(1.0, abs(e)), f"{what}[{i}]: got {g}, expected {e}"
+    np.testing.assert_allclose(
+        np.asarray(got, dtype=np.float64),
+        np.asarray(expected, dtype=np.float64),
+        rtol=TOLERANCE,
+        atol=TOLERANCE,
+        err_msg=what,
+    )
 
 
 def replay(env, episode):
@@ -56,15 +58,20 @@ def replay(env, episode):
 def test_every_golden_episode_replays(domain):
     all_episodes = episodes(domain)
     assert len(all_episodes) == 120
-    envs = {key: make(env_id).unwrapped for key, env_id in ENV_IDS.items()}
+    envs = {key: make(env_id).unwrapped for env_id, key in pamdp.ENV_VARIANTS.items()}
     for episode in all_episodes:
         replay(envs[(episode["domain"], episode["variant"])], episode)
     assert {e["noise_mode"] for e in all_episodes} == {"recorded", "zero"}
 
 
-def test_a_replay_with_missing_noise_raises_replay_mismatch():
-    import pamdp
+def test_the_rule_is_absolute_plus_relative():
+    assert_close([1.0 + 1.9e-6, 1e-7], [1.0, 0.0], "inside")
+    for got, expected in [(1.0 + 2.1e-6, 1.0), (2e-6, 0.0)]:
+        with pytest.raises(AssertionError):
+            assert_close([got], [expected], "outside")
 
+
+def test_a_replay_with_missing_noise_raises_replay_mismatch():
     episode = next(e for e in episodes("platform") if e["noise_mode"] == "recorded")
     env = make("pamdp/Platform-v0").unwrapped
     env.reset_to_state(episode["initial_state"]["state"], [step["noise"][:-1] for step in episode["steps"]])

@@ -5,10 +5,10 @@ import re
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import ACTION_FORMATS
 from gymnasium.vector import AutoresetMode
 
 import pamdp
-from conftest import ACTION_FORMATS
 
 STEPS = 400
 """Steps per comparison: several episodes per copy, so autoresets are covered."""
@@ -80,7 +80,7 @@ def test_make_vec_equals_gymnasiums_sync_vector_env():
     for _ in range(200):
         actions = vec.action_space.sample()
         ours, theirs = vec.step(actions), sync.step(actions)
-        for a, b in zip(ours[:4], theirs[:4]):
+        for a, b in zip(ours[:4], theirs[:4], strict=True):
             np.testing.assert_array_equal(a, b)
         for key in ("frames", "executed_params", "is_success", "outcome"):
             mask = f"_{key}"
@@ -99,7 +99,7 @@ def test_the_compact_layout_equals_the_per_action_layout():
     for _ in range(100):
         indices, params = a.action_space.sample()
         compact = np.stack([params[k][i] for i, k in enumerate(indices)])
-        for x, y in zip(a.step((indices, params))[:4], b.step((indices, compact))[:4]):
+        for x, y in zip(a.step((indices, params))[:4], b.step((indices, compact))[:4], strict=True):
             np.testing.assert_array_equal(x, y)
 
 
@@ -110,7 +110,7 @@ def test_results_do_not_depend_on_the_number_of_threads():
     one.action_space.seed(4)
     for _ in range(100):
         actions = one.action_space.sample()
-        for x, y in zip(one.step(actions)[:4], three.step(actions)[:4]):
+        for x, y in zip(one.step(actions)[:4], three.step(actions)[:4], strict=True):
             np.testing.assert_array_equal(x, y)
     with pytest.raises(ValueError, match="num_threads"):
         gym.make_vec("pamdp/Goal-v0", num_envs=2, num_threads=0)
@@ -123,7 +123,7 @@ def test_rows_as_nested_lists_are_the_compact_layout_even_when_n_equals_the_acti
     b.reset(seed=8)
     rows = a.step(([0, 1, 2], [[10.0], [200.0], [300.0]]))
     arrays = b.step((np.array([0, 1, 2]), np.array([[10.0], [200.0], [300.0]])))
-    for x, y in zip(rows[:4], arrays[:4]):
+    for x, y in zip(rows[:4], arrays[:4], strict=True):
         np.testing.assert_array_equal(x, y)
 
 
@@ -160,8 +160,12 @@ def test_spaces_outcomes_and_rendering():
 @pytest.mark.parametrize(
     ("actions", "error", "message"),
     [
-        ((np.array([0, 3]), np.zeros((2, 1))), ValueError, "environment 1: action index 3 is out of range"),
-        ((np.array([0, -1]), np.zeros((2, 1))), ValueError, "environment 1: action index -1"),
+        (
+            (np.array([0, 3]), np.zeros((2, 1))),
+            ValueError,
+            "environment 1: unknown action index 3: the action space has 3 actions (indices 0 to 2)",
+        ),
+        ((np.array([0, -1]), np.zeros((2, 1))), ValueError, "environment 1: unknown action index -1"),
         ((np.array([0, 0]), np.array([[1.0], [np.nan]])), ValueError, "environment 1: parameter 0 of action 0"),
         ((np.array([0, 0]), np.zeros((3, 1))), ValueError, "shape (2, 1)"),
         ((np.array([0]), np.zeros((2, 1))), ValueError, "1 action indices for 2 environments"),
@@ -174,7 +178,7 @@ def test_spaces_outcomes_and_rendering():
 )
 def test_bad_actions_raise_clear_errors_and_move_nothing(actions, error, message):
     vec = gym.make_vec("pamdp/Platform-v0", num_envs=2)
-    obs, _ = vec.reset(seed=4)
+    vec.reset(seed=4)
     with pytest.raises(error, match=re.escape(message)):
         vec.step(actions)
     again, *_ = vec.step((np.array([0, 0]), np.array([[5.0], [5.0]])))
@@ -193,3 +197,13 @@ def test_bad_construction_and_order_of_calls():
     with pytest.raises(pamdp.ResetNeeded, match="reset"):
         pamdp.GoalVectorEnv(num_envs=1).step((np.array([1]), np.zeros((1, 2))))
 
+
+def test_copy_seeds_stay_in_the_cores_u64_range():
+    vec = gym.make_vec("pamdp/Goal-v0", num_envs=2)
+    obs, _ = vec.reset(seed=2**64 - 2)
+    single = pamdp._core.CoreEnv("goal", "gym-port")
+    np.testing.assert_array_equal(obs[1], single.reset(2**64 - 1))
+    with pytest.raises(ValueError, match=r"seed \+ 1 must lie in \[0, 2\*\*64\)"):
+        vec.reset(seed=2**64 - 1)
+    with pytest.raises(ValueError, match=r"seed\[0\] must lie in \[0, 2\*\*64\)"):
+        vec.reset(seed=[2**64, 0])

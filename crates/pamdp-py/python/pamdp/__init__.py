@@ -15,22 +15,26 @@ The paper's learners train on them with a stable-baselines3-style interface
 (:mod:`pamdp.agents`)::
 
     agent = pamdp.QPAMDP("pamdp/Platform-orig-v0", seed=0)
-    record = agent.learn(20_000)
+    agent.learn(20_000)                     # returns the agent; agent.history holds the record
     action, _ = agent.predict(obs)
 """
 
 from gymnasium.envs.registration import register, registry
 
 from pamdp._core import AgentFileError, CoreEnv, Error, ReplayMismatch, ResetNeeded, TrainingError
-from pamdp.agents import QPAMDP, EnacDirect, FixedSarsa, load_agent
-from pamdp.envs import ENV_VARIANTS, GoalEnv, PamdpEnv, PlatformEnv
+from pamdp.agents import QPAMDP, DirectEnac, EnacDirect, FixedSarsa, load_agent, presets
+from pamdp.envs import ENV_VARIANTS, DomainName, GoalEnv, PamdpEnv, PlatformEnv, VariantName
 from pamdp.experiments import run_experiment
+from pamdp.seeds import SEED_LIMIT
 from pamdp.vector import GoalVectorEnv, PamdpVectorEnv, PlatformVectorEnv
 
 __all__ = [
     "ENV_IDS",
     "QPAMDP",
+    "SEED_LIMIT",
     "AgentFileError",
+    "DirectEnac",
+    "DomainName",
     "EnacDirect",
     "Error",
     "FixedSarsa",
@@ -43,7 +47,9 @@ __all__ = [
     "ReplayMismatch",
     "ResetNeeded",
     "TrainingError",
+    "VariantName",
     "load_agent",
+    "presets",
     "run_experiment",
 ]
 

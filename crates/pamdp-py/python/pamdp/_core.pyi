@@ -2,10 +2,26 @@
 
 import os
 from collections.abc import Callable, Sequence
-from typing import Any, overload
+from typing import Any, final, overload
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
+from typing_extensions import Self
+
+from pamdp.envs import DomainName, VariantName
+
+__all__ = [
+    "AgentFileError",
+    "CoreAgent",
+    "CoreEnv",
+    "CoreVecEnv",
+    "Error",
+    "ReplayMismatch",
+    "ResetNeeded",
+    "TrainingError",
+    "presets",
+    "run_experiment",
+]
 
 class Error(Exception):
     """The base class of pamdp's own errors (bad input raises ValueError or TypeError instead)."""
@@ -22,14 +38,15 @@ class AgentFileError(Error):
 class TrainingError(Error):
     """Training could not go on: a non-finite TD error or gradient, a failed eNAC solve, an environment error."""
 
+@final
 class CoreEnv:
     """One Goal or Platform environment (no Gymnasium API: see ``pamdp.envs``)."""
 
-    def __init__(self, domain: str, variant: str = "gym-port", seed: int = 0) -> None: ...
+    def __new__(cls, domain: DomainName, variant: VariantName = "gym-port", seed: int = 0) -> Self: ...
     @property
-    def domain(self) -> str: ...
+    def domain(self) -> DomainName: ...
     @property
-    def variant(self) -> str: ...
+    def variant(self) -> VariantName: ...
     @property
     def action_names(self) -> list[str]: ...
     @property
@@ -42,34 +59,35 @@ class CoreEnv:
     def frame_size(self) -> tuple[int, int]: ...
     def reset(self, seed: int | None = None) -> NDArray[np.float32]: ...
     def reset_to_state(self, state: list[float], noise: list[list[float]] | None = None) -> NDArray[np.float32]: ...
-    def step(
-        self, index: int, params: ArrayLike
-    ) -> tuple[NDArray[np.float32], float, bool, bool, int, NDArray[np.float64]]:
-        """Returns ``(obs, reward, terminated, truncated, frames, executed_params)``; the executed
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, int, NDArray[np.float64]]:
+        """Carries out ``action``, ``(index, params)`` in the ``Tuple`` or the ``OneOf`` layout.
+
+        Returns ``(obs, reward, terminated, truncated, frames, executed_params)``; the executed
         parameters are padded with zeros to the longest action's dimension."""
     def state(self) -> list[float]: ...
     def outcome(self) -> tuple[str, bool] | None: ...
     def render(self) -> bytes:
         """RGB bytes, ``height × width × 3``, rows from the top."""
 
+@final
 class CoreVecEnv:
     """N copies of one Goal or Platform environment (no Gymnasium API: see ``pamdp.vector``)."""
 
-    def __init__(
-        self,
-        domain: str,
-        variant: str = "gym-port",
+    def __new__(
+        cls,
+        domain: DomainName,
+        variant: VariantName = "gym-port",
         num_envs: int = 1,
         max_episode_steps: int | None = None,
         num_threads: int = 1,
-    ) -> None: ...
+    ) -> Self: ...
     @property
     def num_envs(self) -> int: ...
     @property
     def frame_size(self) -> tuple[int, int]: ...
     def reset(self, seeds: list[int | None]) -> NDArray[np.float32]: ...
     def step(
-        self, indices: ArrayLike, params: list[ArrayLike]
+        self, actions: Any
     ) -> tuple[
         NDArray[np.float32],
         NDArray[np.float64],
@@ -81,7 +99,9 @@ class CoreVecEnv:
         NDArray[np.bool_],
         list[str],
     ]:
-        """Returns ``(obs, rewards, terminated, truncated, frames, executed, was_reset, success, labels)``."""
+        """Carries out one action per copy, in any layout of ``pamdp.vector``.
+
+        Returns ``(obs, rewards, terminated, truncated, frames, executed, was_reset, success, labels)``."""
     def render(self, index: int) -> bytes: ...
 
 def run_experiment(
@@ -99,12 +119,24 @@ def run_experiment(
 ) -> dict[str, Any]:
     """Runs an experiment config (a TOML path if ``from_file``, else JSON text); see ``pamdp.run_experiment``."""
 
-class CoreAgent:
-    """One of the paper's learners (no stable-baselines3 API: see ``pamdp.agents``)."""
+def presets() -> list[dict[str, Any]]:
+    """Every built-in preset: ``name``, ``description``, ``family``, ``algorithm``, ``domain``,
+    ``variant``, ``episodes``, ``min_episodes``."""
 
-    def __init__(self, preset: str, seed: int = 0, overrides_json: str | None = None) -> None: ...
+@final
+class CoreAgent:
+    """A training session of any learner (no stable-baselines3 API: see ``pamdp.agents``)."""
+
+    def __new__(cls, preset: str, seed: int = 0, overrides_json: str | None = None) -> Self: ...
+    @staticmethod
+    def preset_for(algorithm: str, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
+        """The built-in preset of ``algorithm`` on ``domain`` in ``variant`` (``schedule``: ``"1"`` or ``"inf"``)."""
     def learn(
-        self, episodes: int, callback: Callable[[dict[str, Any]], bool | None] | None = None
+        self,
+        episodes: int,
+        callback: Callable[[dict[str, Any]], bool | None] | None = None,
+        reset: bool = True,
+        progress: bool = False,
     ) -> dict[str, np.ndarray]:
         """Columns ``episode`` (int64), ``phase`` (str), ``return`` (float64), ``success`` (bool),
         ``decisions`` and ``frames`` (int64)."""
@@ -113,13 +145,15 @@ class CoreAgent:
     @overload
     def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[Any, np.ndarray]:
         """``(index, params)`` for one observation, ``(indices, params)`` for a 2-D batch."""
+    def evaluate(self, episodes: int) -> dict[str, Any]:
+        """``episodes``, ``mean_return``, ``success_rate``, ``mean_decisions`` of greedy episodes."""
     def render_episode(
         self, out_dir: str, seed: int = 0, deterministic: bool = True, size: tuple[int, int] | None = None
     ) -> dict[str, Any]:
         """Writes ``episode.png``, ``episode.svg``, ``episode.gif`` and ``trajectory.csv``."""
     def save(self, path: str | os.PathLike[str]) -> None: ...
     @staticmethod
-    def load(path: str | os.PathLike[str], seed: int = 0) -> CoreAgent: ...
+    def load(path: str | os.PathLike[str], seed: int | None = None) -> CoreAgent: ...
     @property
     def preset_name(self) -> str: ...
     @property
@@ -128,13 +162,18 @@ class CoreAgent:
     def algorithm(self) -> str:
         """``"qpamdp"``, ``"direct-enac"`` or ``"fixed-sarsa"``."""
     @property
-    def domain(self) -> str: ...
+    def family(self) -> str:
+        """The learner family, e.g. ``"linear"``."""
     @property
-    def variant(self) -> str: ...
+    def domain(self) -> DomainName: ...
+    @property
+    def variant(self) -> VariantName: ...
     @property
     def seed(self) -> int: ...
     @property
     def trained_episodes(self) -> int: ...
+    @property
+    def episodes(self) -> int: ...
     @property
     def observation_dim(self) -> int: ...
     @property
@@ -142,8 +181,5 @@ class CoreAgent:
     @property
     def param_dims(self) -> list[int]: ...
     @property
-    def omega(self) -> np.ndarray:
-        """Shape ``(num_actions, num_features)``."""
-    @property
-    def theta(self) -> list[np.ndarray]:
-        """One 1-D array per discrete action."""
+    def weights(self) -> dict[str, np.ndarray]:
+        """Copies of the learned weights by name (linear: ``omega`` and ``theta[a]``)."""

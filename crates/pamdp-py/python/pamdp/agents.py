@@ -6,7 +6,7 @@
     import pamdp
 
     agent = pamdp.QPAMDP("pamdp/Goal-orig-v0", seed=1)
-    record = agent.learn(20_000)            # numpy columns, one row per training episode
+    agent.learn(20_000)                     # returns the agent; agent.history: one row per episode
     env = gym.make("pamdp/Goal-orig-v0")
     obs, _ = env.reset(seed=0)
     action, _ = agent.predict(obs)          # the greedy (index, params)
@@ -21,12 +21,16 @@ with ``preset=``, adjusted by keyword arguments: nested dicts of preset fields, 
 
 An agent trains on its own environment inside the core, seeded as ``pamdp train --seed``
 seeds a run: ``QPAMDP(preset=p, seed=s).learn(n)`` runs the episodes of
-``pamdp train --preset p --seed s --episodes n``. An environment passed to the constructor
-only selects the preset; it is not stepped.
+``pamdp train --preset p --seed s --episodes n``, and ``learn(a)`` then
+``learn(b, reset_num_timesteps=False)`` runs those of ``learn(a + b)``. An environment passed
+to the constructor only selects the preset; it is not stepped. Which preset serves a class on
+an environment is the Rust core's to say (``pamdp._core.CoreAgent.preset_for``).
 
-Differences from stable-baselines3: ``learn`` counts episodes, not time steps, and returns the
-training record (SB3 returns ``self``); the record of the last call is also kept as
-:attr:`BaseAgent.history`. A callback is a plain callable ``callback(record) -> bool | None``.
+Differences from stable-baselines3: ``learn`` counts episodes, not time steps (and its
+``reset_num_timesteps`` restarts the algorithm's schedule and episode count on the current
+weights); a callback is a plain callable ``callback(record) -> bool | None``; the training record
+of the last call is kept as :attr:`BaseAgent.history`; ``load`` continues the saved streams
+unless given a seed.
 """
 
 from __future__ import annotations
@@ -40,7 +44,8 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 
 from pamdp import _core
-from pamdp.envs import ENV_VARIANTS
+from pamdp.envs import ENV_VARIANTS, DomainName, VariantName
+from pamdp.seeds import check_seed
 
 DEFAULT_ENV = "pamdp/Platform-v0"
 """The environment an agent is for when neither ``env`` nor ``preset`` is given."""
@@ -53,22 +58,17 @@ Callback = Callable[[dict[str, Any]], "bool | None"]
 """Called after every training episode with that episode's row of the record (Python
 scalars); returning ``False`` stops training."""
 
-_SEED_LIMIT = 2**64
-
 AgentT = TypeVar("AgentT", bound="BaseAgent")
 
 
 class BaseAgent:
     """An agent of one of the paper's algorithms over a :class:`pamdp._core.CoreAgent`.
 
-    Use the subclasses :class:`QPAMDP`, :class:`EnacDirect` and :class:`FixedSarsa`.
+    Use the subclasses :class:`QPAMDP`, :class:`DirectEnac` and :class:`FixedSarsa`.
     """
 
     ALGORITHM: ClassVar[str]
     """The serde tag of the presets this class runs (``pamdp presets``' ``algorithm.kind``)."""
-
-    _PRESET_STEM: ClassVar[str] = ""
-    """The class's part of its built-in presets' names: ``{domain}-{stem}-orig``."""
 
     history: Record | None
     """The record of the last :meth:`learn` call (``None`` before the first)."""
@@ -90,18 +90,13 @@ class BaseAgent:
         """
         wanted = None if env is None else env_domain_variant(env)
         name = preset if preset is not None else self._default_preset(*(wanted or ENV_VARIANTS[DEFAULT_ENV]))
-        self._init_core(_core.CoreAgent(name, _check_seed(seed), _overrides_json(overrides)), wanted)
+        self._init_core(_core.CoreAgent(name, check_seed(seed), _overrides_json(overrides)), wanted)
 
-    def _default_preset(self, domain: str, variant: str) -> str:
+    def _default_preset(self, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
         """The built-in preset of this class for ``domain`` in ``variant``."""
-        if variant != "original":
-            raise ValueError(
-                f"{type(self).__name__}'s presets are for the original variants (pamdp/Goal-orig-v0, "
-                f"pamdp/Platform-orig-v0), not the gym port {_env_id(domain, variant)}"
-            )
-        return f"{domain}-{self._PRESET_STEM}-orig"
+        return _core.CoreAgent.preset_for(self.ALGORITHM, domain, variant, schedule)
 
-    def _init_core(self, core: _core.CoreAgent, wanted: tuple[str, str] | None) -> None:
+    def _init_core(self, core: _core.CoreAgent, wanted: tuple[DomainName, VariantName] | None) -> None:
         if core.algorithm != self.ALGORITHM:
             raise ValueError(
                 f"preset {core.preset_name!r} runs the {core.algorithm} algorithm, but {type(self).__name__} runs "
@@ -114,27 +109,42 @@ class BaseAgent:
         self._core = core
         self.history = None
 
-    def learn(self, total_episodes: int, callback: Callback | None = None) -> Record:
-        """Trains for a budget of ``total_episodes`` training episodes and returns their record.
+    def learn(
+        self: AgentT,
+        total_episodes: int,
+        callback: Callback | None = None,
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> AgentT:
+        """Trains ``total_episodes`` training episodes and returns the agent.
 
-        Each call runs the algorithm's schedule from its start (Q-PAMDP: the initial Sarsa
-        episodes, then the cycles) on the current weights; the environment and random
-        streams go on from the previous call. Q-PAMDP's presets need at least their initial
-        Sarsa episodes plus one eNAC batch (``ValueError`` otherwise); the gym-port presets may
-        run a few episodes past the budget to finish an eNAC batch, as MP-DQN does.
+        With ``reset_num_timesteps`` (the default, as in stable-baselines3) a new run starts on the
+        current weights: the algorithm's schedule (Q-PAMDP: the initial Sarsa episodes, then the
+        cycles), its temperatures and decaying step sizes, and the episode count start again.
+        With ``reset_num_timesteps=False`` the current run goes on: ``learn(a)`` then
+        ``learn(b, reset_num_timesteps=False)`` trains exactly as ``learn(a + b)``. Either way the
+        environment and random streams continue. The gym-port presets may run a few episodes past
+        the budget to finish an eNAC batch, as MP-DQN does.
 
-        ``callback(row)`` runs after every episode; returning ``False`` stops training there,
-        and an exception it raises stops training and propagates from here (the episodes
-        already run stay learned). The agent is busy while it trains: a callback that uses
-        it (``predict``, ``save``, a property) gets ``RuntimeError``, so monitor training
-        through the rows. ``record["episode"]`` counts on over successive calls;
-        ``record["phase"]`` is a numpy array of str: ``init``, ``enac``, ``relearn`` or
-        ``sarsa``. Ctrl-C interrupts training with ``KeyboardInterrupt``.
+        :attr:`history` holds the episodes' record afterwards (columns ``episode`` — counted
+        within the run —, ``phase`` — a numpy array of str: ``init``, ``enac``, ``relearn`` or
+        ``fixed-sarsa`` —, ``return``, ``success``, ``decisions``, ``frames``). ``callback(row)``
+        runs after every episode; returning ``False`` stops training there, and an exception it
+        raises stops training and propagates from here (the episodes already run stay learned).
+        The agent is busy while it trains: a callback that uses it (``predict``, ``save``, a
+        property) gets ``RuntimeError``, so monitor training through the rows. ``progress_bar``
+        shows a progress line on standard error. Ctrl-C interrupts training with
+        ``KeyboardInterrupt``.
         """
         episodes = _check_count("total_episodes", total_episodes)
-        record = self._core.learn(episodes, callback)
-        self.history = record
-        return record
+        self.history = self._core.learn(episodes, callback, bool(reset_num_timesteps), bool(progress_bar))
+        return self
+
+    def evaluate(self, episodes: int = 100) -> dict[str, Any]:
+        """``episodes`` episodes of the greedy policy on the agent's own evaluation environment
+        (seeded apart from training; its stream goes on): ``episodes``, ``mean_return``,
+        ``success_rate`` and ``mean_decisions``."""
+        return self._core.evaluate(_check_count("episodes", episodes))
 
     def predict(self, observation: Any, deterministic: bool = True) -> tuple[tuple[Any, np.ndarray], None]:
         """The action for ``observation`` and, as stable-baselines3's second value, ``None``.
@@ -144,7 +154,7 @@ class BaseAgent:
         accepts in both action formats; for a batch ``(n, obs_dim)`` it is
         ``(indices (n,), params (n, max_param_dim))`` with each row's parameters zero-padded.
         ``deterministic`` gives the paper's greedy action (τ = 0, mean parameters), otherwise
-        it is sampled from the policy at τ = 1 from the agent's own prediction stream.
+        it is sampled from the policy (τ = 1) with the agent's own sampling stream.
         Observations of the wrong length or with NaN or infinite values raise ``ValueError``.
         """
         return self._core.predict(observation, bool(deterministic)), None
@@ -167,20 +177,25 @@ class BaseAgent:
         Returns the four paths (keys ``png``, ``svg``, ``gif``, ``csv``) and the episode's
         ``decisions``, ``frames``, ``outcome`` and ``return``.
         """
-        return self._core.render_episode(os.fspath(out_dir), _check_seed(seed), bool(deterministic), size)
+        return self._core.render_episode(os.fspath(out_dir), check_seed(seed), bool(deterministic), size)
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Writes the agent file (JSON: the preset, ω, θ and the trained episodes)."""
+        """Writes the agent file (JSON: the preset, the learner's complete state — weights, step
+        sizes, the position in its schedule, its generator — and the streams), from which
+        :meth:`load` goes on exactly; its directory is created if need be, as stable-baselines3
+        does. The file is written whole or not at all (a temporary file renamed over it)."""
         self._core.save(os.fspath(path))
 
     @classmethod
-    def load(cls: type[AgentT], path: str | os.PathLike[str], seed: int = 0) -> AgentT:
-        """The agent saved in ``path``, to act or train on, its streams seeded by ``seed``.
+    def load(cls: type[AgentT], path: str | os.PathLike[str], seed: int | None = None) -> AgentT:
+        """The agent saved in ``path``, exactly as it was saved (``learn(…,
+        reset_num_timesteps=False)`` then goes on as if it had never stopped), or, with ``seed``,
+        with every stream started again from ``seed``.
 
         A missing file raises ``FileNotFoundError``, a file that is no usable agent file
         :class:`pamdp.AgentFileError`, an agent of another algorithm ``ValueError``.
         """
-        core = _core.CoreAgent.load(os.fspath(path), _check_seed(seed))
+        core = _core.CoreAgent.load(os.fspath(path), None if seed is None else check_seed(seed))
         if core.algorithm != cls.ALGORITHM:
             raise ValueError(
                 f"{os.fspath(path)} holds a {core.algorithm} agent, but {cls.__name__} loads {cls.ALGORITHM} "
@@ -226,14 +241,25 @@ class BaseAgent:
         return self._core.trained_episodes
 
     @property
+    def num_timesteps(self) -> int:
+        """The training episodes of the current run (stable-baselines3's counter, in episodes)."""
+        return self._core.episodes
+
+    @property
+    def weights(self) -> dict[str, np.ndarray]:
+        """Copies of the learned weights by name."""
+        return self._core.weights
+
+    @property
     def omega(self) -> np.ndarray:
         """A copy of ω, shape ``(num_actions, num_features)``."""
-        return self._core.omega
+        return self._core.weights["omega"]
 
     @property
     def theta(self) -> list[np.ndarray]:
         """A copy of θ: one 1-D array per discrete action (the agent file's layout)."""
-        return self._core.theta
+        weights = self._core.weights
+        return [weights[f"theta[{a}]"] for a in range(self._core.num_actions)]
 
     def __repr__(self) -> str:
         """Class, preset and trained episodes."""
@@ -266,18 +292,11 @@ class QPAMDP(BaseAgent):
         self._k = _qpamdp_k(k)
         super().__init__(env, preset=preset, seed=seed, **overrides)
 
-    def _default_preset(self, domain: str, variant: str) -> str:
-        if variant == "original":
-            return f"{domain}-qpamdp-inf-orig" if self._k == "inf" else f"{domain}-qpamdp1-orig"
-        if self._k == "1":
-            raise ValueError(
-                f"there is no Q-PAMDP(1) preset for the gym port {_env_id(domain, variant)}: use "
-                f"{_env_id(domain, 'original')} for the paper's Q-PAMDP(1), or name a preset with preset="
-            )
-        return f"{domain}-qpamdp-mpdqn"
+    def _default_preset(self, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
+        return super()._default_preset(domain, variant, self._k)
 
 
-class EnacDirect(BaseAgent):
+class DirectEnac(BaseAgent):
     """Direct eNAC policy search over the discrete and the parameter weights together.
 
     Its presets are for the original variants only (``pamdp/Goal-orig-v0``,
@@ -285,7 +304,10 @@ class EnacDirect(BaseAgent):
     """
 
     ALGORITHM = "direct-enac"
-    _PRESET_STEM = "enac"
+
+
+EnacDirect = DirectEnac
+"""The earlier name of :class:`DirectEnac`; it keeps working."""
 
 
 class FixedSarsa(BaseAgent):
@@ -296,20 +318,31 @@ class FixedSarsa(BaseAgent):
     """
 
     ALGORITHM = "fixed-sarsa"
-    _PRESET_STEM = "fixed-sarsa"
 
 
-AGENT_CLASSES: tuple[type[BaseAgent], ...] = (QPAMDP, EnacDirect, FixedSarsa)
+AGENT_CLASSES: tuple[type[BaseAgent], ...] = (QPAMDP, DirectEnac, FixedSarsa)
 """The agent classes, one per algorithm."""
 
 
-def load_agent(path: str | os.PathLike[str], seed: int = 0) -> BaseAgent:
-    """The agent saved in ``path`` as an instance of its algorithm's class."""
-    core = _core.CoreAgent.load(os.fspath(path), _check_seed(seed))
+def presets() -> list[dict[str, Any]]:
+    """Every built-in preset, as ``pamdp presets`` lists them: one dict each with ``name``,
+    ``description``, ``family``, ``algorithm``, ``env_id``, ``episodes`` (its default budget) and
+    ``min_episodes`` (the shortest run that reaches the algorithm's first update); the agent
+    class of a preset is the one whose ``ALGORITHM`` is its ``algorithm``."""
+    return [
+        {**{k: v for k, v in p.items() if k not in ("domain", "variant")}, "env_id": _env_id(p["domain"], p["variant"])}
+        for p in _core.presets()
+    ]
+
+
+def load_agent(path: str | os.PathLike[str], seed: int | None = None) -> BaseAgent:
+    """The agent saved in ``path`` as an instance of its algorithm's class (see
+    :meth:`BaseAgent.load`)."""
+    core = _core.CoreAgent.load(os.fspath(path), None if seed is None else check_seed(seed))
     return _class_for(core.algorithm)._from_core(core)
 
 
-def env_domain_variant(env: Any) -> tuple[str, str]:
+def env_domain_variant(env: Any) -> tuple[DomainName, VariantName]:
     """The ``(domain, variant)`` of a registered id or of an environment made from one."""
     if isinstance(env, str):
         if env not in ENV_VARIANTS:
@@ -321,7 +354,7 @@ def env_domain_variant(env: Any) -> tuple[str, str]:
     return core.domain, core.variant
 
 
-def _env_id(domain: str, variant: str) -> str:
+def _env_id(domain: DomainName, variant: VariantName) -> str:
     return next(env_id for env_id, dv in ENV_VARIANTS.items() if dv == (domain, variant))
 
 
@@ -351,13 +384,6 @@ def _check_count(name: str, value: Any) -> int:
     if value < 0:
         raise ValueError(f"{name} must not be negative, got {value}")
     return int(value)
-
-
-def _check_seed(seed: Any) -> int:
-    value = _check_count("seed", seed)
-    if value >= _SEED_LIMIT:
-        raise ValueError(f"seed must be below 2**64, got {value}")
-    return value
 
 
 def _overrides_json(overrides: dict[str, Any]) -> str | None:

@@ -13,8 +13,9 @@ Actions are ``(index, parameters)``. With ``action_format="tuple"`` (the default
 gym-goal and gym-platform) the action space is
 ``Tuple(Discrete(k), Tuple(Box_0, …, Box_{k-1}))`` and only the chosen action's box is read;
 with ``"oneof"`` it is ``OneOf((Box_0, …, Box_{k-1}))`` and actions are ``(index, params)``.
-``step`` accepts both forms whatever the space. Parameters outside the box are handled as the
-variant does (clipped by the gym port); non-finite ones raise ``ValueError``.
+``step`` accepts both forms whatever the space (the Rust core reads them). Parameters outside
+the box are handled as the variant does (clipped by the gym port); non-finite ones raise
+``ValueError``.
 
 ``step``'s ``info`` holds ``frames`` (simulator frames the decision ran), ``executed_params``
 (the parameters as executed, padded with zeros to the longest action's dimension so that
@@ -24,21 +25,28 @@ Gymnasium's vector environments can stack them) and, once the episode ends, ``ou
 
 from __future__ import annotations
 
-from typing import Any, SupportsFloat
+from typing import Any, Literal, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from pamdp import _core
+from pamdp.seeds import check_seed, draw_seed
 
 ACTION_FORMATS = ("tuple", "oneof")
 """The accepted values of ``action_format``."""
 
-_SEED_LIMIT = 2**63
-"""Seeds drawn for an unseeded first reset lie below this."""
+DomainName = Literal["goal", "platform"]
+"""A domain: Robot Soccer Goal or Platform."""
 
-ENV_VARIANTS = {
+VariantName = Literal["gym-port", "original"]
+"""A variant: the gym ports (gym-goal, gym-platform, as MP-DQN uses them) or the paper author's code."""
+
+ActionFormat = Literal["tuple", "oneof"]
+"""An action format: Gymnasium's ``Tuple`` space (as gym-goal and gym-platform) or ``OneOf``."""
+
+ENV_VARIANTS: dict[str, tuple[DomainName, VariantName]] = {
     "pamdp/Goal-v0": ("goal", "gym-port"),
     "pamdp/Platform-v0": ("platform", "gym-port"),
     "pamdp/Goal-orig-v0": ("goal", "original"),
@@ -54,9 +62,9 @@ class PamdpEnv(gym.Env):
 
     def __init__(
         self,
-        domain: str,
-        variant: str = "gym-port",
-        action_format: str = "tuple",
+        domain: DomainName,
+        variant: VariantName = "gym-port",
+        action_format: ActionFormat = "tuple",
         render_mode: str | None = None,
     ) -> None:
         if action_format not in ACTION_FORMATS:
@@ -80,16 +88,20 @@ class PamdpEnv(gym.Env):
         """The discrete actions' names, in index order."""
         return self.core.action_names
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts an episode; ``seed`` reseeds the simulator, ``None`` continues its stream.
 
         ``options`` is accepted for the Gymnasium API and must be ``None`` or empty.
         """
+        if seed is not None:
+            seed = check_seed(seed)
         super().reset(seed=seed)
         if options:
             raise ValueError(f"reset takes no options, got {sorted(options)}")
         if seed is None and not self._seeded:
-            seed = int(self.np_random.integers(_SEED_LIMIT))
+            seed = draw_seed(self.np_random)
         self._seeded = self._seeded or seed is not None
         return self.core.reset(seed), {}
 
@@ -106,8 +118,7 @@ class PamdpEnv(gym.Env):
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Carries out ``(index, parameters)`` in either action format."""
-        index, params = self._parse_action(action)
-        obs, reward, terminated, truncated, frames, executed = self.core.step(index, params)
+        obs, reward, terminated, truncated, frames, executed = self.core.step(action)
         info: dict[str, Any] = {"frames": frames, "executed_params": executed}
         outcome = self.core.outcome()
         if outcome is not None:
@@ -135,55 +146,20 @@ class PamdpEnv(gym.Env):
             return spaces.OneOf(self._boxes)
         return spaces.Tuple((spaces.Discrete(len(self._boxes)), spaces.Tuple(self._boxes)))
 
-    def _parse_action(self, action: Any) -> tuple[int, np.ndarray]:
-        if not isinstance(action, (tuple, list)) or len(action) != 2:
-            raise TypeError(f"an action is a pair (index, parameters), got {_describe(action)}")
-        index = _action_index(action[0], len(self._boxes))
-        params = action[1]
-        if _is_per_action_tuple(params, len(self._boxes)):
-            params = params[index]
-        return index, _parameter_vector(params, index, self._boxes[index].shape[0])
-
-
-def _describe(value: Any) -> str:
-    text = repr(value)
-    return f"{type(value).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
-
-
-def _action_index(value: Any, count: int) -> int:
-    if isinstance(value, np.ndarray) and value.shape == ():
-        value = value.item()
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"the action index must be an integer, got {_describe(value)}")
-    if not 0 <= value < count:
-        raise ValueError(f"action index {value} is out of range: the env has {count} actions (0..{count - 1})")
-    return int(value)
-
-
-def _is_per_action_tuple(params: Any, count: int) -> bool:
-    """Whether ``params`` is the tuple format's one-parameter-array-per-action."""
-    return isinstance(params, (tuple, list)) and len(params) == count and all(np.ndim(p) >= 1 for p in params)
-
-
-def _parameter_vector(params: Any, index: int, dim: int) -> np.ndarray:
-    try:
-        vector = np.asarray(params, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise TypeError(f"the parameters of action {index} must be numbers, got {_describe(params)}") from err
-    if vector.shape != (dim,):
-        raise ValueError(f"action {index} takes a parameter vector of shape ({dim},), got shape {vector.shape}")
-    return vector
-
 
 class GoalEnv(PamdpEnv):
     """Robot Soccer Goal: kick-to ``(x, y)``, shoot-goal-left ``(h)``, shoot-goal-right ``(h)``."""
 
-    def __init__(self, variant: str = "gym-port", action_format: str = "tuple", render_mode: str | None = None):
+    def __init__(
+        self, variant: VariantName = "gym-port", action_format: ActionFormat = "tuple", render_mode: str | None = None
+    ):
         super().__init__("goal", variant, action_format, render_mode)
 
 
 class PlatformEnv(PamdpEnv):
     """Platform: run ``(power)``, hop ``(dx)``, leap ``(dx)``."""
 
-    def __init__(self, variant: str = "gym-port", action_format: str = "tuple", render_mode: str | None = None):
+    def __init__(
+        self, variant: VariantName = "gym-port", action_format: ActionFormat = "tuple", render_mode: str | None = None
+    ):
         super().__init__("platform", variant, action_format, render_mode)

@@ -28,7 +28,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from pamdp import _core
-from pamdp.envs import _SEED_LIMIT, PamdpEnv
+from pamdp.envs import ActionFormat, DomainName, PamdpEnv, VariantName
+from pamdp.seeds import check_seed, draw_seed
 
 
 class PamdpVectorEnv(VectorEnv):
@@ -42,10 +43,10 @@ class PamdpVectorEnv(VectorEnv):
 
     def __init__(
         self,
-        domain: str,
+        domain: DomainName,
         num_envs: int = 1,
-        variant: str = "gym-port",
-        action_format: str = "tuple",
+        variant: VariantName = "gym-port",
+        action_format: ActionFormat = "tuple",
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
         num_threads: int = 1,
@@ -60,7 +61,6 @@ class PamdpVectorEnv(VectorEnv):
         self.single_action_space = single.action_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self._dims = tuple(box.shape[0] for box in single._boxes)
         self._seeded = False
 
     def reset(
@@ -80,10 +80,7 @@ class PamdpVectorEnv(VectorEnv):
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """One decision in every copy; see the module docs for the accepted action layouts."""
-        indices, params = self._parse(actions)
-        obs, rewards, terminated, truncated, frames, executed, was_reset, success, labels = self.core.step(
-            indices, params
-        )
+        obs, rewards, terminated, truncated, frames, executed, was_reset, success, labels = self.core.step(actions)
         stepped = ~was_reset
         infos: dict[str, Any] = {
             "frames": frames,
@@ -115,53 +112,15 @@ class PamdpVectorEnv(VectorEnv):
             if self._seeded:
                 return [None] * self.num_envs
             self._seeded = True
-            drawn = np.random.default_rng().integers(_SEED_LIMIT, size=self.num_envs)
-            return [int(s) for s in drawn]
+            rng = np.random.default_rng()
+            return [draw_seed(rng) for _ in range(self.num_envs)]
         self._seeded = True
-        if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
-            return [int(seed) + i for i in range(self.num_envs)]
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
+            first = check_seed(seed)
+            return [check_seed(first + i, f"seed + {i}") for i in range(self.num_envs)]
         if isinstance(seed, (list, tuple)) and len(seed) == self.num_envs:
-            return [None if s is None else int(s) for s in seed]
+            return [None if s is None else check_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
         raise ValueError(f"seed must be an integer, None or a list of {self.num_envs} seeds, got {seed!r}")
-
-    def _parse(self, actions: Any) -> tuple[Any, list[Any]]:
-        """``(indices, [params])`` for the core: a list of one array per action or one array."""
-        if _is_pair_sequence(actions, self.num_envs):
-            return self._from_pairs(actions)
-        if not isinstance(actions, (tuple, list)) or len(actions) != 2:
-            raise TypeError(
-                f"actions must be (indices, params) or {self.num_envs} (index, params) pairs, "
-                f"got {type(actions).__name__}"
-            )
-        indices, params = actions
-        indices = np.asarray(indices)
-        if indices.dtype.kind not in "iu":
-            raise TypeError(f"the action indices must be integers, got dtype {indices.dtype}")
-        if isinstance(params, (tuple, list)) and len(params) == len(self._dims) and all(np.ndim(p) == 2 for p in params):
-            return indices, [np.asarray(p, dtype=np.float64) for p in params]
-        compact = np.asarray(params, dtype=np.float64)
-        if compact.ndim != 2:
-            raise ValueError(
-                f"the parameters must be one ({self.num_envs}, d_a) array per action or one "
-                f"({self.num_envs}, {max(self._dims)}) array, got an array of shape {compact.shape}"
-            )
-        return indices, [compact]
-
-    def _from_pairs(self, pairs: Any) -> tuple[np.ndarray, list[np.ndarray]]:
-        indices = np.zeros(self.num_envs, dtype=np.int64)
-        params = np.zeros((self.num_envs, max(self._dims)), dtype=np.float64)
-        for i, (index, x) in enumerate(pairs):
-            if isinstance(index, (bool, np.bool_)) or not isinstance(index, (int, np.integer)):
-                raise TypeError(f"environment {i}: the action index must be an integer, got {index!r}")
-            indices[i] = index
-            vector = np.asarray(x, dtype=np.float64).reshape(-1)
-            if 0 <= index < len(self._dims) and vector.shape != (self._dims[index],):
-                raise ValueError(
-                    f"environment {i}: action {index} takes a parameter vector of shape "
-                    f"({self._dims[index]},), got shape {vector.shape}"
-                )
-            params[i, : vector.shape[0]] = vector
-        return indices, [params]
 
 
 def _positive_int(name: str, value: Any) -> int:
@@ -170,25 +129,21 @@ def _positive_int(name: str, value: Any) -> int:
     return int(value)
 
 
-def _is_pair_sequence(actions: Any, n: int) -> bool:
-    """Whether ``actions`` is the batched ``OneOf`` layout: ``n`` pairs ``(index, params)``."""
-    if not isinstance(actions, (tuple, list)) or len(actions) != n:
-        return False
-    first = actions[0]
-    return isinstance(first, (tuple, list)) and len(first) == 2 and np.ndim(first[0]) == 0 and np.ndim(first[1]) == 1
-
-
 class GoalVectorEnv(PamdpVectorEnv):
     """``num_envs`` copies of Robot Soccer Goal."""
 
-    def __init__(self, num_envs: int = 1, variant: str = "gym-port", action_format: str = "tuple", **kwargs: Any):
+    def __init__(
+        self, num_envs: int = 1, variant: VariantName = "gym-port", action_format: ActionFormat = "tuple", **kwargs: Any
+    ):
         super().__init__("goal", num_envs, variant, action_format, **kwargs)
 
 
 class PlatformVectorEnv(PamdpVectorEnv):
     """``num_envs`` copies of Platform."""
 
-    def __init__(self, num_envs: int = 1, variant: str = "gym-port", action_format: str = "tuple", **kwargs: Any):
+    def __init__(
+        self, num_envs: int = 1, variant: VariantName = "gym-port", action_format: ActionFormat = "tuple", **kwargs: Any
+    ):
         super().__init__("platform", num_envs, variant, action_format, **kwargs)
 
 
