@@ -4,12 +4,12 @@
 use pamdp_core::{Learner, ParamError};
 use pamdp_domains::{Domain, Variant};
 use pamdp_linear::presets::{self, ALIASES, NAMES};
-use pamdp_linear::{LinearLearner, LinearState, Phase, Preset};
+use pamdp_linear::{Algorithm, LinearLearner, LinearState, Phase, Preset};
 use serde::Deserialize;
 use serde_json::Value;
 
 use crate::preset::PresetError;
-use crate::registry::{Family, PresetInfo};
+use crate::registry::{Family, NoPresetError, PresetInfo};
 
 /// The linear family.
 #[derive(Debug, Clone, Copy)]
@@ -39,7 +39,7 @@ impl Family for LinearFamily {
     }
 
     fn algorithms(&self) -> &'static [&'static str] {
-        &["qpamdp", "direct-enac", "fixed-sarsa"]
+        Algorithm::KINDS
     }
 
     fn preset_names(&self) -> &'static [&'static str] {
@@ -60,8 +60,8 @@ impl Family for LinearFamily {
         domain: Domain,
         variant: Variant,
         schedule: Option<&str>,
-    ) -> Result<&'static str, String> {
-        presets::preset_for(algorithm, domain, variant, schedule)
+    ) -> Result<&'static str, NoPresetError> {
+        presets::preset_for(algorithm, domain, variant, schedule).map_err(|e| NoPresetError::Family(Box::new(e)))
     }
 
     fn builtin(&self, name: &str) -> Option<Value> {

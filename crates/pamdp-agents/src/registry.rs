@@ -40,7 +40,7 @@ pub trait Family: Sync {
         domain: Domain,
         variant: Variant,
         schedule: Option<&str>,
-    ) -> Result<&'static str, String>;
+    ) -> Result<&'static str, NoPresetError>;
 
     /// The definition of the built-in preset `name` (a current name, not an alias).
     fn builtin(&self, name: &str) -> Option<Value>;
@@ -94,6 +94,22 @@ pub struct PresetInfo {
     pub min_episodes: u64,
 }
 
+/// Why no built-in preset fits a choice of algorithm, environment and schedule.
+#[derive(Debug, thiserror::Error)]
+pub enum NoPresetError {
+    /// No family implements the algorithm.
+    #[error("unknown algorithm `{algorithm}`; the algorithms are: {known}")]
+    UnknownAlgorithm {
+        /// The kind given.
+        algorithm: String,
+        /// Every algorithm kind, comma-separated.
+        known: String,
+    },
+    /// The family that implements the algorithm has no preset for the choice: its reason.
+    #[error(transparent)]
+    Family(Box<dyn std::error::Error + Send + Sync>),
+}
+
 /// Every family.
 static FAMILIES: [&dyn Family; 1] = [&LinearFamily];
 
@@ -132,9 +148,10 @@ pub fn preset_for(
     domain: Domain,
     variant: Variant,
     schedule: Option<&str>,
-) -> Result<&'static str, String> {
-    let family = family_of_algorithm(algorithm).ok_or_else(|| {
-        format!("unknown algorithm `{algorithm}`; the algorithms are: {}", algorithms().collect::<Vec<_>>().join(", "))
+) -> Result<&'static str, NoPresetError> {
+    let family = family_of_algorithm(algorithm).ok_or_else(|| NoPresetError::UnknownAlgorithm {
+        algorithm: algorithm.to_owned(),
+        known: algorithms().collect::<Vec<_>>().join(", "),
     })?;
     family.preset_for(algorithm, domain, variant, schedule)
 }

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use pamdp_agents::AgentPreset;
+use pamdp_agents::{AgentPreset, OverrideError};
 use pamdp_domains::{Domain, Variant};
 use serde::{Deserialize, Serialize};
 
@@ -185,7 +185,8 @@ impl ExperimentConfig {
     pub fn resolve(self, path: &Path, cli: CliOverrides) -> Result<ResolvedConfig, ExperimentError> {
         let err = |message: String| config_error(path, message);
         let base = AgentPreset::builtin(&self.preset).map_err(|e| err(format!("key `preset`: {e}")))?;
-        let preset = merge_overrides(&base, &self.overrides).map_err(|m| err(format!("key `overrides.{m}")))?;
+        let preset = merge_overrides(&base, &self.overrides)
+            .map_err(|e| err(format!("key `overrides.{}`: {}", e.key, e.message)))?;
         let env = preset.env();
         if let Some(domain) = self.domain.filter(|d| *d != env.domain) {
             return Err(err(format!(
@@ -228,10 +229,11 @@ fn config_error(path: &Path, message: String) -> ExperimentError {
 }
 
 /// The preset with `overrides` merged into its fields; on error, the path of the offending key
-/// and the problem (`algorithm.sarsa.lamda`: unknown field …).
-fn merge_overrides(preset: &AgentPreset, overrides: &toml::Table) -> Result<AgentPreset, String> {
-    let patch = serde_json::to_value(overrides).map_err(|e| format!("`: {e}"))?;
-    preset.with_overrides(&patch).map_err(|e| format!("{}`: {}", e.key, e.message))
+/// (`algorithm.sarsa.lamda`) and the problem.
+fn merge_overrides(preset: &AgentPreset, overrides: &toml::Table) -> Result<AgentPreset, OverrideError> {
+    let patch =
+        serde_json::to_value(overrides).map_err(|e| OverrideError { key: String::new(), message: e.to_string() })?;
+    preset.with_overrides(&patch)
 }
 
 #[cfg(test)]

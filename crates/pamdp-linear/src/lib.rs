@@ -52,7 +52,7 @@ pub use linear_q::LinearQ;
 pub use lstsq::LstsqError;
 pub use param_features::{ParamFeatures, goal_policy, keeper_projection, platform_policy};
 pub use phase::Phase;
-pub use presets::{Algorithm, Preset, UnknownPreset};
+pub use presets::{Algorithm, NoPreset, Preset, UnknownPreset};
 pub use q_learn::QLearnState;
 pub use qpamdp::{QPamdp, QPamdpExploration, QPamdpParams, QPamdpSchedule, QPamdpState, Stage};
 pub use sarsa_lambda::{AlphaBound, SarsaLambda, SarsaParams, SarsaUpdateError, StepSize, Transition, TruncationRule};

@@ -36,12 +36,15 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
+    /// Every algorithm's serde tag, in listing order.
+    pub const KINDS: &'static [&'static str] = &["qpamdp", "direct-enac", "fixed-sarsa"];
+
     /// The algorithm's serde tag, as preset files write it in `algorithm.kind`.
     pub fn kind(&self) -> &'static str {
         match self {
-            Algorithm::QPamdp(_) => "qpamdp",
-            Algorithm::DirectEnac(_) => "direct-enac",
-            Algorithm::FixedSarsa(_) => "fixed-sarsa",
+            Algorithm::QPamdp(_) => Self::KINDS[0],
+            Algorithm::DirectEnac(_) => Self::KINDS[1],
+            Algorithm::FixedSarsa(_) => Self::KINDS[2],
         }
     }
 
@@ -155,6 +158,46 @@ pub fn canonical_name(name: &str) -> Option<&'static str> {
         .or_else(|| ALIASES.iter().find(|(old, _)| *old == name).map(|(_, new)| *new))
 }
 
+/// Why no built-in preset fits a choice of algorithm, environment and schedule.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NoPreset {
+    /// Q-PAMDP(1) was asked for on a gym port, which has only MP-DQN's schedule.
+    #[error(
+        "there is no Q-PAMDP(1) preset for the gym port of {domain}: the original variant has the paper's \
+         Q-PAMDP(1), or name a preset"
+    )]
+    NoQPamdp1OnGymPort {
+        /// The domain asked for.
+        domain: Domain,
+    },
+    /// A Q-PAMDP schedule other than `1` and `inf`.
+    #[error("Q-PAMDP's schedule is `1` or `inf`, not `{schedule}`")]
+    UnknownSchedule {
+        /// The schedule asked for.
+        schedule: String,
+    },
+    /// An algorithm whose presets are all for the original variants, asked for on a gym port.
+    #[error("the {algorithm} presets are for the original variants, not the gym port of {domain}")]
+    OriginalOnly {
+        /// The algorithm kind.
+        algorithm: &'static str,
+        /// The domain asked for.
+        domain: Domain,
+    },
+    /// A schedule given for an algorithm that has one only.
+    #[error("only Q-PAMDP has a choice of schedule, not {algorithm}")]
+    NoScheduleChoice {
+        /// The algorithm kind.
+        algorithm: String,
+    },
+    /// An algorithm kind no preset runs.
+    #[error("no built-in preset runs the algorithm `{algorithm}`")]
+    UnknownAlgorithm {
+        /// The kind given.
+        algorithm: String,
+    },
+}
+
 /// The built-in preset of `algorithm` (`qpamdp`, `direct-enac`, `fixed-sarsa`) on `domain` in
 /// `variant`: the paper's settings on the original variants, MP-DQN's Q-PAMDP on the gym ports.
 /// `schedule` picks Q-PAMDP's `1` or `inf` (default: Q-PAMDP(1) on the original variants, the
@@ -164,28 +207,28 @@ pub fn preset_for(
     domain: Domain,
     variant: Variant,
     schedule: Option<&str>,
-) -> Result<&'static str, String> {
+) -> Result<&'static str, NoPreset> {
     let stem = match (algorithm, variant, schedule) {
         ("qpamdp", Variant::Original, None | Some("1")) => "qpamdp1-orig",
         ("qpamdp", Variant::Original, Some("inf")) => "qpamdp-inf-orig",
         ("qpamdp", Variant::GymPort, None | Some("inf")) => "qpamdp-mpdqn",
-        ("qpamdp", Variant::GymPort, Some("1")) => {
-            return Err(format!(
-                "there is no Q-PAMDP(1) preset for the gym port of {domain}: the original variant has the paper's \
-                 Q-PAMDP(1), or name a preset"
-            ));
+        ("qpamdp", Variant::GymPort, Some("1")) => return Err(NoPreset::NoQPamdp1OnGymPort { domain }),
+        ("qpamdp", _, Some(other)) => return Err(NoPreset::UnknownSchedule { schedule: other.to_owned() }),
+        ("direct-enac", Variant::GymPort, _) => {
+            return Err(NoPreset::OriginalOnly { algorithm: "direct-enac", domain });
         }
-        ("qpamdp", _, Some(other)) => return Err(format!("Q-PAMDP's schedule is `1` or `inf`, not `{other}`")),
-        ("direct-enac" | "fixed-sarsa", Variant::GymPort, _) => {
-            return Err(format!("the {algorithm} presets are for the original variants, not the gym port of {domain}"));
+        ("fixed-sarsa", Variant::GymPort, _) => {
+            return Err(NoPreset::OriginalOnly { algorithm: "fixed-sarsa", domain });
         }
         ("direct-enac", Variant::Original, None) => "direct-enac-orig",
         ("fixed-sarsa", Variant::Original, None) => "fixed-sarsa-orig",
-        (_, _, Some(_)) => return Err(format!("only Q-PAMDP has a choice of schedule, not {algorithm}")),
-        _ => return Err(format!("no built-in preset runs the algorithm `{algorithm}`")),
+        (_, _, Some(_)) if Algorithm::KINDS.contains(&algorithm) => {
+            return Err(NoPreset::NoScheduleChoice { algorithm: algorithm.to_owned() });
+        }
+        _ => return Err(NoPreset::UnknownAlgorithm { algorithm: algorithm.to_owned() }),
     };
     let name = format!("{domain}-{stem}");
-    NAMES.iter().copied().find(|n| *n == name).ok_or_else(|| format!("no built-in preset `{name}`"))
+    Ok(NAMES.iter().copied().find(|n| *n == name).expect("every domain has the presets named above"))
 }
 
 /// The built-in preset `name` (an earlier name in [`ALIASES`] gives the preset it stands for).

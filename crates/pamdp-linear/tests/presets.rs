@@ -191,23 +191,43 @@ fn the_algorithm_kinds_are_the_serde_tags() {
 
 #[test]
 fn every_algorithm_finds_its_preset_for_each_environment() {
-    let cases = [
-        ("qpamdp", Domain::Goal, Variant::Original, None, Ok("goal-qpamdp1-orig")),
-        ("qpamdp", Domain::Goal, Variant::Original, Some("inf"), Ok("goal-qpamdp-inf-orig")),
-        ("qpamdp", Domain::Platform, Variant::GymPort, None, Ok("platform-qpamdp-mpdqn")),
-        ("direct-enac", Domain::Platform, Variant::Original, None, Ok("platform-direct-enac-orig")),
-        ("fixed-sarsa", Domain::Goal, Variant::Original, None, Ok("goal-fixed-sarsa-orig")),
-    ];
-    for (algorithm, domain, variant, schedule, expected) in cases {
-        assert_eq!(presets::preset_for(algorithm, domain, variant, schedule), expected.map_err(|e: &str| e.to_owned()));
-        let name = presets::preset_for(algorithm, domain, variant, schedule).unwrap();
-        let p = preset(name);
-        assert_eq!((p.algorithm.kind(), p.env.domain, p.env.variant), (algorithm, domain, variant));
+    for domain in [Domain::Goal, Domain::Platform] {
+        let cases = [
+            ("qpamdp", Variant::Original, None, "qpamdp1-orig"),
+            ("qpamdp", Variant::Original, Some("1"), "qpamdp1-orig"),
+            ("qpamdp", Variant::Original, Some("inf"), "qpamdp-inf-orig"),
+            ("qpamdp", Variant::GymPort, None, "qpamdp-mpdqn"),
+            ("qpamdp", Variant::GymPort, Some("inf"), "qpamdp-mpdqn"),
+            ("direct-enac", Variant::Original, None, "direct-enac-orig"),
+            ("fixed-sarsa", Variant::Original, None, "fixed-sarsa-orig"),
+        ];
+        for (algorithm, variant, schedule, stem) in cases {
+            let name = presets::preset_for(algorithm, domain, variant, schedule).unwrap();
+            assert_eq!(name, format!("{domain}-{stem}"));
+            let p = preset(name);
+            assert_eq!((p.algorithm.kind(), p.env.domain, p.env.variant), (algorithm, domain, variant));
+        }
     }
-    let gym_q1 = presets::preset_for("qpamdp", Domain::Goal, Variant::GymPort, Some("1")).unwrap_err();
-    assert!(gym_q1.contains("no Q-PAMDP(1) preset for the gym port"), "{gym_q1}");
-    let gym_enac = presets::preset_for("direct-enac", Domain::Goal, Variant::GymPort, None).unwrap_err();
-    assert!(gym_enac.contains("original variants"), "{gym_enac}");
-    assert!(presets::preset_for("fixed-sarsa", Domain::Goal, Variant::Original, Some("inf")).is_err());
-    assert!(presets::preset_for("qpamdp", Domain::Goal, Variant::Original, Some("2")).is_err());
+}
+
+#[test]
+fn impossible_choices_say_why() {
+    use presets::NoPreset;
+    let choose = |algorithm, variant, schedule| presets::preset_for(algorithm, Domain::Goal, variant, schedule);
+    let gym_q1 = choose("qpamdp", Variant::GymPort, Some("1")).unwrap_err();
+    assert_eq!(gym_q1, NoPreset::NoQPamdp1OnGymPort { domain: Domain::Goal });
+    assert!(gym_q1.to_string().contains("no Q-PAMDP(1) preset for the gym port of goal"), "{gym_q1}");
+    for algorithm in ["direct-enac", "fixed-sarsa"] {
+        let err = choose(algorithm, Variant::GymPort, None).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!("the {algorithm} presets are for the original variants, not the gym port of goal")
+        );
+    }
+    assert_eq!(
+        choose("fixed-sarsa", Variant::Original, Some("inf")),
+        Err(NoPreset::NoScheduleChoice { algorithm: "fixed-sarsa".into() })
+    );
+    assert_eq!(choose("qpamdp", Variant::Original, Some("2")), Err(NoPreset::UnknownSchedule { schedule: "2".into() }));
+    assert_eq!(choose("pdqn", Variant::Original, None), Err(NoPreset::UnknownAlgorithm { algorithm: "pdqn".into() }));
 }

@@ -93,7 +93,7 @@ impl CoreAgent {
     fn preset_for(algorithm: &str, domain: &str, variant: &str, schedule: Option<&str>) -> PyResult<&'static str> {
         let domain: Domain = domain.parse().map_err(value_error)?;
         let variant: Variant = variant.parse().map_err(value_error)?;
-        registry::preset_for(algorithm, domain, variant, schedule).map_err(PyValueError::new_err)
+        registry::preset_for(algorithm, domain, variant, schedule).map_err(value_error)
     }
 
     /// Trains `episodes` episodes with the GIL released and returns their record columns:
