@@ -18,7 +18,7 @@ struct Cli {
 enum Command {
     /// Roll out a uniform-random policy on both domains and variants and print a summary.
     Demo(cmd::demo::Args),
-    /// Replay golden-format episodes through the simulators and write what they produce.
+    /// Replay golden-trajectory episodes through the simulators and write what they produce.
     Replay(cmd::replay::Args),
     /// Measure a domain's simulation speed under a uniform-random policy, in one thread.
     BenchEnv(cmd::bench_env::Args),

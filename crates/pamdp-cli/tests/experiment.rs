@@ -46,6 +46,20 @@ fn check_config_prints_the_resolved_config() {
 }
 
 #[test]
+fn check_config_prints_every_paper_config_as_toml() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../pamdp-experiment/configs/paper");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let config = entry.unwrap().path();
+        let stdout = ok(&pamdp(&["check-config", path(&config)]));
+        let table: toml::Table = stdout.parse().unwrap_or_else(|e| panic!("{}: {e}\n{stdout}", config.display()));
+        assert!(table["preset"]["env"].get("max_steps").is_none_or(|m| m.as_integer().is_some()), "{stdout}");
+        checked += 1;
+    }
+    assert_eq!(checked, 10, "the paper's ten configs");
+}
+
+#[test]
 fn config_errors_name_the_file_the_key_and_the_problem() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("bad.toml");

@@ -5,9 +5,12 @@
 //! A refactoring that changes any draw, any floating-point operation order or the schedule of any
 //! preset changes these bits. A deliberate change of results regenerates the fixture and says why.
 
-use std::process::Command;
+#[macro_use]
+mod common;
 
 use serde_json::Value;
+
+use common::pamdp;
 
 /// The fixture: preset name → `{episodes, mean_return, mean_return_bits}`.
 fn fixture() -> serde_json::Map<String, Value> {
@@ -21,10 +24,7 @@ fn fixture() -> serde_json::Map<String, Value> {
 /// Trains `preset` with seed 0 on the default budget and compares with the fixture.
 fn check(preset: &str) {
     let expected = fixture().remove(preset).unwrap_or_else(|| panic!("{preset} is not in the fixture"));
-    let out = Command::new(env!("CARGO_BIN_EXE_pamdp"))
-        .args(["train", "--preset", preset, "--seed", "0"])
-        .output()
-        .expect("the pamdp binary runs");
+    let out = pamdp(&["train", "--preset", preset, "--seed", "0"]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{preset}: {}", String::from_utf8_lossy(&out.stderr));
     let summary: Value = serde_json::from_str(stdout.lines().last().unwrap_or_default()).expect("a JSON summary");
@@ -39,44 +39,13 @@ fn check(preset: &str) {
     );
 }
 
-macro_rules! unchanged {
-    ($($test:ident => $preset:literal),+ $(,)?) => {
-        $(
-            #[test]
-            fn $test() {
-                check($preset);
-            }
-        )+
+for_every_preset!(check);
 
-        #[test]
-        fn the_fixture_covers_every_preset() {
-            let listed = Command::new(env!("CARGO_BIN_EXE_pamdp")).arg("presets").output().expect("pamdp presets");
-            let mut presets: Vec<String> = String::from_utf8_lossy(&listed.stdout)
-                .lines()
-                .filter_map(|line| line.split_whitespace().next().map(str::to_owned))
-                .collect();
-            presets.sort();
-            let mut tested = vec![$($preset.to_owned()),+];
-            tested.sort();
-            let mut recorded: Vec<String> = fixture().keys().cloned().collect();
-            recorded.sort();
-            assert_eq!(presets, tested, "every preset has a test");
-            assert_eq!(presets, recorded, "every preset is in the fixture");
-        }
-    };
-}
-
-unchanged! {
-    goal_qpamdp1_orig => "goal-qpamdp1-orig",
-    goal_qpamdp_inf_orig => "goal-qpamdp-inf-orig",
-    goal_direct_enac_orig => "goal-direct-enac-orig",
-    goal_fixed_sarsa_orig => "goal-fixed-sarsa-orig",
-    goal_qpamdp_mpdqn => "goal-qpamdp-mpdqn",
-    platform_qpamdp1_orig => "platform-qpamdp1-orig",
-    platform_qpamdp_inf_orig => "platform-qpamdp-inf-orig",
-    platform_direct_enac_orig => "platform-direct-enac-orig",
-    platform_fixed_sarsa_orig => "platform-fixed-sarsa-orig",
-    platform_qpamdp_mpdqn => "platform-qpamdp-mpdqn",
-    platform_qpamdp1_orig_2015 => "platform-qpamdp1-orig-2015",
-    platform_qpamdp_inf_orig_2015 => "platform-qpamdp-inf-orig-2015",
+#[test]
+fn the_fixture_holds_every_preset() {
+    let mut listed = common::listed_presets();
+    listed.sort();
+    let mut recorded: Vec<String> = fixture().keys().cloned().collect();
+    recorded.sort();
+    assert_eq!(listed, recorded, "every preset is in the fixture");
 }

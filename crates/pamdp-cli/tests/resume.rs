@@ -2,12 +2,12 @@
 //! byte for byte the episodes (`--out`) and the saved agent (`--save`) of 20 000 in one go; and a
 //! resume asks for a consistent command line.
 
-use std::path::Path;
-use std::process::{Command, Output};
+#[macro_use]
+mod common;
 
-fn pamdp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pamdp")).args(args).output().expect("the pamdp binary runs")
-}
+use std::path::Path;
+
+use common::pamdp;
 
 fn train(dir: &Path, stem: &str, start: &[&str], episodes: u64) {
     let (csv, agent) = (dir.join(format!("{stem}.csv")), dir.join(format!("{stem}.json")));
@@ -40,44 +40,7 @@ fn check(preset: &str) {
     assert!(second == whole, "{preset}: the resumed agent differs from the run in one go");
 }
 
-macro_rules! resumes {
-    ($($test:ident => $preset:literal),+ $(,)?) => {
-        $(
-            #[test]
-            fn $test() {
-                check($preset);
-            }
-        )+
-    };
-}
-
-resumes! {
-    goal_qpamdp1_orig => "goal-qpamdp1-orig",
-    goal_qpamdp_inf_orig => "goal-qpamdp-inf-orig",
-    goal_direct_enac_orig => "goal-direct-enac-orig",
-    goal_fixed_sarsa_orig => "goal-fixed-sarsa-orig",
-    goal_qpamdp_mpdqn => "goal-qpamdp-mpdqn",
-    platform_qpamdp1_orig => "platform-qpamdp1-orig",
-    platform_qpamdp_inf_orig => "platform-qpamdp-inf-orig",
-    platform_direct_enac_orig => "platform-direct-enac-orig",
-    platform_fixed_sarsa_orig => "platform-fixed-sarsa-orig",
-    platform_qpamdp_mpdqn => "platform-qpamdp-mpdqn",
-    platform_qpamdp1_orig_2015 => "platform-qpamdp1-orig-2015",
-    platform_qpamdp_inf_orig_2015 => "platform-qpamdp-inf-orig-2015",
-}
-
-#[test]
-fn every_preset_has_a_resume_test() {
-    let listed = pamdp(&["presets"]);
-    let presets: Vec<String> = String::from_utf8_lossy(&listed.stdout)
-        .lines()
-        .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
-        .collect();
-    let source = include_str!("resume.rs");
-    for preset in presets {
-        assert!(source.contains(&format!("=> \"{preset}\"")), "{preset} has no resume test");
-    }
-}
+for_every_preset!(check);
 
 #[test]
 fn a_resume_takes_its_seed_from_the_file_and_refuses_a_missing_one() {

@@ -129,3 +129,25 @@ fn train_saves_a_loadable_agent() {
     assert_eq!(saved["preset"]["name"], "platform-fixed-sarsa-orig");
     assert_eq!(saved["session"]["budget"], 300);
 }
+
+#[test]
+fn the_earlier_preset_names_keep_working() {
+    for (old, new) in [("goal-enac-orig", "goal-direct-enac-orig"), ("platform-enac-orig", "platform-direct-enac-orig")]
+    {
+        let shown = pamdp(&["presets", old]);
+        assert!(shown.status.success(), "{}", text(&shown.stderr));
+        let preset: serde_json::Value = serde_json::from_slice(&shown.stdout).expect("a preset as JSON");
+        assert_eq!(preset["name"], new);
+        let trained = pamdp(&["train", "--preset", old, "--episodes", "60"]);
+        assert!(trained.status.success(), "{}", text(&trained.stderr));
+        let summary: serde_json::Value =
+            serde_json::from_str(text(&trained.stdout).lines().last().unwrap_or_default()).expect("a JSON summary");
+        assert_eq!(summary["preset"], new);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("old.toml");
+    std::fs::write(&config, "name = \"old\"\npreset = \"goal-enac-orig\"\nruns = 1\n").unwrap();
+    let checked = pamdp(&["check-config", config.to_str().unwrap()]);
+    assert!(checked.status.success(), "{}", text(&checked.stderr));
+    assert!(text(&checked.stdout).contains("goal-direct-enac-orig"), "{}", text(&checked.stdout));
+}

@@ -2,7 +2,7 @@
 //!
 //! A domain asks only for unit draws — a uniform `U ∈ [0, 1)` and a standard normal `Z` — and
 //! maps them itself as `low + (high − low)·U` and `loc + scale·Z`, exactly as numpy does. That
-//! is what makes recorded reference trajectories replayable (`golden-format.md`): [`LiveNoise`]
+//! is what makes recorded reference trajectories replayable (`docs/domains.md` §4.1): [`LiveNoise`]
 //! draws from a seeded generator, [`ReplayNoise`] returns recorded draws and checks that each
 //! step consumes exactly what was recorded, and [`ZeroNoise`] gives the noise-free dynamics
 //! (`U = 0.5` makes every symmetric uniform exactly 0, `Z = 0`).

@@ -1,7 +1,7 @@
 //! # pamdp-domains — the paper's benchmark domains, exactly as the references run them
 //!
 //! [`goal`] (Robot Soccer Goal) and [`platform`] (Platform) implement
-//! `shared/spec/domains.md`: every constant as the reference's expression, the update order,
+//! `docs/domains.md`: every constant as the reference's expression, the update order,
 //! every noise draw in its order, clipping, termination and reward, in both [`Variant`]s — the
 //! gym ports (default) and the paper author's original code. Both implement
 //! [`pamdp_core::Env`], take their randomness from a [`pamdp_core::Noise`], and can start from
@@ -25,8 +25,3 @@ mod vec2;
 pub use spec::{BoxedEnv, EnvSpec, NoiseSource, PLATFORM_MAX_STEPS};
 pub use variant::{Domain, UnknownName, Variant};
 pub use vec2::Vec2;
-
-/// The README's examples, compiled and run by `cargo test`.
-#[doc = include_str!("../../../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;

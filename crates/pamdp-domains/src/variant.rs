@@ -6,7 +6,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// The reference implementation a domain follows (`domains.md` §3).
+/// The reference implementation a domain follows (`docs/domains.md` §3).
 ///
 /// The two agree on the dynamics; they differ in parameter handling, the Platform observation
 /// and, for Goal, the initial ball offset.
@@ -69,9 +69,9 @@ impl FromStr for Variant {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Domain {
-    /// Robot Soccer Goal (`domains.md` §1).
+    /// Robot Soccer Goal (`docs/domains.md` §1).
     Goal,
-    /// Platform (`domains.md` §2).
+    /// Platform (`docs/domains.md` §2).
     Platform,
 }
 

@@ -1,5 +1,5 @@
-//! The "values worth checking early" of `domains.md` (§1.14, §2.12) and the time limits,
-//! checked by hand-computed or spec-given values.
+//! The worked examples of `docs/domains.md` (§1.14, §2.12) and the time limits (§1.12, §2.10),
+//! checked by hand-computed values or those the document gives.
 
 use pamdp_core::{Env, EnvError, ParamAction, ZeroNoise};
 use pamdp_domains::Variant;

@@ -74,7 +74,7 @@ pub struct ExperimentConfig {
 }
 
 /// When and how long the greedy policy is evaluated (MP-DQN's protocol, `docs/algorithms.md`
-/// §9.2).
+/// §9.2; the defaults are those of §9.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EvaluationConfig {

@@ -145,10 +145,10 @@ fn header(md: &mut String, request: &ReproduceRequest, total: f64) {
     let _ = writeln!(
         md,
         "The paper's metric is the **cumulative mean over all training episodes so far** (eNAC rollouts \
-         included), per run, averaged over runs with the standard error over runs (`algorithms.md` §9.1): \
-         Goal's goal indicator, Platform's fraction of the level covered. The greedy column is MP-DQN's \
-         protocol (§9.2): after training, the greedy policy (τ = 0, Σ = 0) on a separately seeded \
-         environment, mean ± s.e. over runs of each run's evaluation mean.\n"
+         included), per run, averaged over runs with the standard error over runs \
+         (`docs/algorithms.md` §9.1): Goal's goal indicator, Platform's fraction of the level covered. \
+         The greedy column is MP-DQN's protocol (§9.2): after training, the greedy policy (τ = 0, Σ = 0) \
+         on a separately seeded environment, mean ± s.e. over runs of each run's evaluation mean.\n"
     );
 }
 

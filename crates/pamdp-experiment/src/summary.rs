@@ -1,4 +1,4 @@
-//! The learning-curve statistics (`algorithms.md` §9) and their CSV files `summary.csv` and
+//! The learning-curve statistics (`docs/algorithms.md` §9.3) and their CSV files `summary.csv` and
 //! `eval_summary.csv`.
 //!
 //! At episode index e a run's curve value is its cumulative mean c_e = (m_0 + … + m_e)/(e+1), or

@@ -1,6 +1,7 @@
 //! The paper's two-tier policy `π(a, x | s) = π^d(a | s) · π^a_θ(x | s)` with linear tiers:
 //! a softmax over the preferences `h_b = ω_b · φ(s)` (Fourier features φ) and Gaussian parameters
-//! `N(θ_aᵀψ_a(s), Σ_a)` (`docs/algorithms.md` §1).
+//! `N(θ_aᵀψ_a(s), Σ_a)` (`docs/algorithms.md` §1). Bare § in this file are sections of
+//! `docs/algorithms.md`.
 
 use pamdp_core::seed::Rng;
 use pamdp_core::{ActMode, ObservationError, ParamAction, ParamError, Policy, check_observation};

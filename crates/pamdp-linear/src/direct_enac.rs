@@ -1,6 +1,6 @@
 //! The direct policy-search baseline: eNAC on the joint vector (ω, θ), with the discrete
 //! policy a softmax of linear preferences on the Q-function's Fourier features and no
-//! Q-learning (`docs/algorithms.md` §7).
+//! Q-learning (`docs/algorithms.md` §7; bare § in this file are sections of that document).
 //!
 //! The joint vector is laid out `[ω_0, ω_1, ω_2, θ]` rather than ORIG's interleaved
 //! `[ω_0, θ_0, ω_1, θ_1, …]`: a column permutation of Ψ, which permutes the minimum-norm

@@ -9,7 +9,8 @@
 //! is the natural-gradient estimate and `θ ← θ + β·w` (w normalised first where asked).
 //!
 //! Ψ is structurally rank-deficient in both domains (§5.3), so the pseudo-inverse's cut-off
-//! matters; the solver is [`crate::lstsq`].
+//! matters; the solver is [`crate::lstsq`]. Bare § in this file are sections of
+//! `docs/algorithms.md`.
 
 use pamdp_core::seed::Rng;
 use pamdp_core::{Env, ParamError};
@@ -21,7 +22,7 @@ pub use crate::lstsq::NUMPY_RCOND;
 use crate::lstsq::{LstsqError, MinNormSolution, check_len, check_rcond, min_norm_lstsq_svd};
 use crate::temperature::Temperature;
 
-/// The eNAC hyper-parameters (§5 table).
+/// The eNAC hyper-parameters (§5.2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnacParams {
@@ -59,7 +60,7 @@ impl EnacParams {
     }
 }
 
-/// φ0(s0), the start-state baseline features (§5 step 2).
+/// φ0(s0), the start-state baseline features (§5.1, step 2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BaselineFeatures {
@@ -197,7 +198,7 @@ impl EnacBatch {
 
     /// w = first n_theta entries of pinv(Ψ)·R (minimum-norm least squares, no ridge).
     ///
-    /// The regression allocates its own workspace (see [`min_norm_lstsq`]); `w` must have
+    /// The regression allocates its own workspace (see [`crate::lstsq::min_norm_lstsq`]); `w` must have
     /// length n_theta.
     pub fn natural_gradient(&self, rcond: f64, w: &mut [f64]) -> Result<(), LstsqError> {
         check_len("natural gradient output", self.n_theta, w.len())?;

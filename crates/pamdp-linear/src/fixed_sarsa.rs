@@ -1,5 +1,5 @@
 //! The fixed-parameter Sarsa(λ) baseline: Q-LEARN alone, with θ held at θ0 for the whole
-//! budget (`docs/algorithms.md` §8).
+//! budget (`docs/algorithms.md` §8; bare § in this file are sections of that document).
 
 use pamdp_core::seed::Rng;
 use pamdp_core::{Env, ParamError};

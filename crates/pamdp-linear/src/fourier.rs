@@ -1,4 +1,5 @@
-//! The Fourier basis φ of the Q-function (Konidaris, Osentoski & Thomas 2011; algorithms.md §3).
+//! The Fourier basis φ of the Q-function (Konidaris, Osentoski & Thomas 2011; `docs/algorithms.md`
+//! §3). Bare § in this file are sections of `docs/algorithms.md`.
 //!
 //! Each input variable is normalised, `s̃_i = (s_i − low_i) / range_i` (not clipped), and each
 //! feature is `φ_j(s) = cos(π j·s̃)` for an integer coefficient vector `j`. Only the `used`
@@ -32,13 +33,14 @@ pub const MAX_FEATURES: usize = 1_000_000;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Enumeration {
-    /// ORIG's depth-first generator over variables `0..n`, `j = 0..=order` at each (§3.1).
+    /// ORIG's depth-first generator over variables `0..n`, `j = 0..=order` at each (§3,
+    /// enumeration order).
     DepthFirst,
-    /// MPDQN's `itertools.product` over the used variables (§3.2).
+    /// MPDQN's `itertools.product` over the used variables (§3, enumeration order).
     Lexicographic,
 }
 
-/// Per-feature learning-rate divisor ν (§3.3, Correction C2); ν = 1 for the constant feature in
+/// Per-feature learning-rate divisor ν (§3.3); ν = 1 for the constant feature in
 /// all forms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -1,8 +1,9 @@
-//! The Gaussian parameter policy π^a_θ(x|s) = N(θ_aᵀψ_a(s), Σ_a) with fixed Σ_a (algorithms.md
-//! §1 stage 2, §6), its sampling and its log-gradient for eNAC (§5 step 2, §6.3).
+//! The Gaussian parameter policy π^a_θ(x|s) = N(θ_aᵀψ_a(s), Σ_a) with fixed Σ_a
+//! (`docs/algorithms.md` §1.1, the parameter tier, and §6), its sampling and its log-gradient for
+//! eNAC (§5.1 step 2, §6.3). Bare § in this file are sections of `docs/algorithms.md`.
 //!
-//! θ is one flat vector in the references' layout (learner-goldens.md §3.4): blocks by action,
-//! each block one parameter dimension after another, the features inside. Entry `(d, f)` of
+//! θ is one flat vector in the references' layout (§6.4): blocks by action, each block one
+//! parameter dimension after another, the features inside. Entry `(d, f)` of
 //! action a's block, at `block(a).start + d·dim(ψ_a) + f`, weighs ψ_a,f in the mean of x_d.
 
 use std::ops::Range;
@@ -126,7 +127,7 @@ fn check_finite(name: &str, values: &[f64]) -> Result<(), ParamError> {
     }
 }
 
-/// π^a_θ(x|s) = N(θ_aᵀψ_a(s), Σ_a): θ in the references' flat layout (learner-goldens §3.4):
+/// π^a_θ(x|s) = N(θ_aᵀψ_a(s), Σ_a): θ in the references' flat layout (§6.4):
 /// blocks by action, each block one parameter dimension after another, features inside.
 ///
 /// The evaluation methods allocate nothing (ψ goes into a stack buffer of

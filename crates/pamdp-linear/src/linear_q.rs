@@ -1,5 +1,6 @@
 //! Linear action values `Q_ω(s, b) = ω_b · φ(s)`, one weight vector per discrete action
-//! (`algorithms.md` §3, §4). The same type holds direct eNAC's softmax preferences (§7).
+//! (`docs/algorithms.md` §3, §4). The same type holds direct eNAC's softmax preferences (§7).
+//! Bare § in this file are sections of `docs/algorithms.md`.
 
 /// `ω_b · φ` for every discrete action `b`; the weights of all actions in one flat,
 /// action-major vector `[ω_0, ω_1, …]`.

@@ -1,5 +1,6 @@
-//! The parameter-policy features ψ_a(s) (algorithms.md §6) and the reference Gaussian parameter
-//! policies built on them, with their initial weights θ0 (§6.1, §6.2).
+//! The parameter-policy features ψ_a(s) (`docs/algorithms.md` §6) and the reference Gaussian
+//! parameter policies built on them, with their initial weights θ0 (§6.1, §6.2). Bare § in this
+//! file are sections of `docs/algorithms.md`.
 //!
 //! Observations are read as the environments give them: Goal the 14-d raw state
 //! `px py pvx pvy pθ kx ky kvx kvy kθ bx by bvx bvy` (a longer observation, such as MPDQN's 17-d
@@ -12,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::gaussian::{ActionPolicySpec, GaussianSpec, NoiseConstant, ScoreForm};
 
-/// Goal state indices of the keeper's and the ball's positions (algorithms.md §3.1).
+/// Goal state indices of the keeper's and the ball's positions (`docs/algorithms.md` §3.1).
 const KX: usize = 5;
 const KY: usize = 6;
 const BX: usize = 10;
@@ -22,7 +23,7 @@ const GOAL_INPUT_DIM: usize = pamdp_domains::goal::STATE_DIM;
 /// The number of Platform "platform features" (w1, w2, gap, pos, dh), §6.2.
 const PLATFORM_FEATURES: usize = 5;
 
-/// ψ_a(s) of one action (algorithms.md §6).
+/// ψ_a(s) of one action (`docs/algorithms.md` §6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ParamFeatures {
@@ -68,7 +69,7 @@ impl ParamFeatures {
     /// Writes ψ_a(obs) into `out`. Allocates nothing.
     ///
     /// When the ball and the keeper are at the same point the kick-to direction `(dx, dy)` is
-    /// 0/0 = NaN, as in both code bases (learner-goldens.md C7).
+    /// 0/0 = NaN, as in both code bases (`docs/algorithms.md` §6.1).
     ///
     /// # Panics
     /// If `obs.len() < self.input_dim()` or `out.len() != self.dim()`.
@@ -112,7 +113,7 @@ fn kick7(state: &[f64], out: &mut [f64]) {
     out.copy_from_slice(&[1.0, bx, by, bx * bx, by * by, dx, dy]);
 }
 
-/// The keeper's projection onto the goal line (algorithms.md §6.1, learner-goldens.md C7): the
+/// The keeper's projection onto the goal line (`docs/algorithms.md` §6.1): the
 /// y-value at `x = 20` of the line through keeper and ball,
 /// `g = by + (ky − by)/(kx − bx) · (20 − bx)`, clipped to `[−7.01, 14.02]` (sic, both code bases);
 /// if `kx == bx`, `−7.01` when `ky < by`, else `+7.01`, without the clip.

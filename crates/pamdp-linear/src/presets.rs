@@ -3,7 +3,8 @@
 //! A [`Preset`] is a complete description of a learner: environment, features, policies and
 //! algorithm parameters. `*-orig` presets reproduce the paper author's code (ORIG) on the
 //! original simulators; `*-mpdqn` presets reproduce the later MP-DQN re-implementation on the
-//! gym ports. Every value below cites the spec section it comes from.
+//! gym ports. Every value below cites the section of `docs/algorithms.md` it comes from (a bare §
+//! in this file is a section of that document).
 
 use pamdp_core::ParamError;
 use pamdp_domains::{Domain, EnvSpec, Variant};
@@ -81,7 +82,7 @@ pub struct Preset {
     pub features: FourierSpec,
     /// The Gaussian parameter policy π^a_θ with θ0 (§6).
     pub policy: GaussianSpec,
-    /// The softmax sampling walk and greedy branch of the code base (§1, corrections C4, C5).
+    /// The softmax sampling walk and greedy branch of the code base (§1.3, §1.4).
     pub softmax: SoftmaxRule,
     /// The algorithm and its hyper-parameters (§2–§8, §10).
     pub algorithm: Algorithm,
@@ -433,7 +434,7 @@ fn goal_qpamdp_orig(schedule: QPamdpSchedule) -> Algorithm {
 }
 
 /// ORIG Platform's Q-PAMDP: 10 000 initial Sarsa episodes with τ = 1 × 0.996, greedy eNAC
-/// rollouts, re-learn phases with τ reset to 1 (§2, §4.6).
+/// rollouts, re-learn phases with τ reset to 1 (§2.3, §4.6).
 fn platform_qpamdp_orig(relearn_episodes: u64, relearn_cooling: f64, updates_per_cycle: u64) -> Algorithm {
     Algorithm::QPamdp(QPamdpParams {
         sarsa: platform_sarsa(AlphaBound::Orig),

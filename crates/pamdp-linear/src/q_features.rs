@@ -1,5 +1,5 @@
-//! The Q-function feature bases φ of the two reference code bases, as data (algorithms.md
-//! §3.1–3.3 with learner-goldens.md Corrections C1–C3).
+//! The Q-function feature bases φ of the two reference code bases, as data (`docs/algorithms.md`
+//! §3.1–§3.3). Bare § in this file are sections of `docs/algorithms.md`.
 //!
 //! ORIG normalises with `(s + shift)/scale`; here that is `low = −shift`, `range = scale`, which
 //! gives the same numbers exactly in IEEE arithmetic.
@@ -41,7 +41,7 @@ pub fn goal_orig() -> FourierSpec {
     goal_spec(PI, 2.0 * PI)
 }
 
-/// MPDQN Goal (Correction C1): as [`goal_orig`] but with the gym Box's float32 bounds, so the two
+/// MPDQN Goal (§3.1): as [`goal_orig`] but with the gym Box's float32 bounds, so the two
 /// orientations have `low = −3.1415927410125732` and `range = 6.2831854820251465` (the float32
 /// `high − low`).
 pub fn goal_mpdqn() -> FourierSpec {
@@ -63,7 +63,7 @@ pub fn platform_orig() -> FourierSpec {
     }
 }
 
-/// MPDQN Platform (§3.2, C2, C3): input the 9-d gym observation, whose first 4 entries are the
+/// MPDQN Platform (§3.2, §3.3): input the 9-d gym observation, whose first 4 entries are the
 /// already scaled `(x, ẋ, ex, ėx)`; low 0 and range 1 (the identity); full tensor product of
 /// order 6 over entries 0..4, lexicographic, ν = ‖j‖ in float32; 7⁴ = 2401 features.
 pub fn platform_mpdqn() -> FourierSpec {

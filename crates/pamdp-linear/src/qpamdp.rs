@@ -1,5 +1,6 @@
 //! Q-PAMDP(k) (the paper's Algorithm 1), as both reference code bases run it: fixed phase sizes,
-//! never a convergence test (`docs/algorithms.md` §2).
+//! never a convergence test (`docs/algorithms.md` §2; bare § in this file are sections of that
+//! document).
 //!
 //! ```text
 //! INIT: N_init Sarsa(λ) episodes (θ = θ0, parameters sampled from π_θ)
@@ -24,7 +25,7 @@ use crate::q_learn::{QLearn, QLearnState};
 use crate::sarsa_lambda::SarsaParams;
 use crate::temperature::Temperature;
 
-/// Phase sizes in episodes (§2 table).
+/// Phase sizes in episodes (§2.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QPamdpSchedule {
@@ -42,7 +43,7 @@ pub struct QPamdpSchedule {
 pub struct QPamdpExploration {
     /// The initial Sarsa(λ) phase.
     pub init: Temperature,
-    /// eNAC rollouts (reset at each P-phase; τ = 0 is greedy).
+    /// eNAC rollouts (reset for every eNAC update, §4.6; τ = 0 is greedy).
     pub rollout: Temperature,
     /// Each re-learn Q-phase (reset at its start).
     pub relearn: Temperature,
@@ -58,11 +59,11 @@ pub struct QPamdpParams {
     pub enac: EnacParams,
     /// The eNAC baseline features φ0 (§5).
     pub baseline: BaselineFeatures,
-    /// The phase sizes (§2).
+    /// The phase sizes (§2.3).
     pub schedule: QPamdpSchedule,
     /// The temperatures per phase (§4.6).
     pub exploration: QPamdpExploration,
-    /// How the schedule meets the budget (§2 notes).
+    /// How the schedule meets the budget (§2.4).
     #[serde(default)]
     pub budget_rule: BudgetRule,
 }

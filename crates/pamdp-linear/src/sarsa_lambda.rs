@@ -1,5 +1,5 @@
 //! Gradient-descent Sarsa(λ) with linear features and accumulating traces: the paper's
-//! Q-LEARN (`docs/algorithms.md` §4).
+//! Q-LEARN (`docs/algorithms.md` §4; bare § in this file are sections of that document).
 //!
 //! One [`SarsaLambda::update`] per decision, in the references' order:
 //! `Γ ← γ^k` (SMDP) or `γ`; `δ ← r − ω_a·φ + [bootstrap] Γ ω_{a'}·φ'` with the pre-update
@@ -40,7 +40,7 @@ pub enum StepSize {
     },
 }
 
-/// The two forms of the adaptive-α bound (§4.3, `learner-goldens.md` §3.6).
+/// The two forms of the adaptive-α bound (§4.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AlphaBound {
@@ -123,7 +123,7 @@ pub struct Transition<'a> {
     pub reward: f64,
     /// φ(s').
     pub phi_next: &'a [f64],
-    /// The action chosen in `s'` (sampled before the update, §1).
+    /// The action chosen in `s'` (sampled before the update, §1.1).
     pub action_next: usize,
     /// Whether the dynamics ended the episode.
     pub terminated: bool,

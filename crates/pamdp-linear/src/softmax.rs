@@ -1,6 +1,7 @@
 //! The discrete policy π^d: a softmax (Boltzmann) distribution over linear preferences h_b(s) with
 //! temperature τ, and the two reference code bases' ways of sampling from it
-//! (algorithms.md §1 and §4.6; learner-goldens.md Corrections C4 and C5).
+//! (`docs/algorithms.md` §1 and §4.6: the walks in §1.3, the greedy branches in §1.4). Bare § in
+//! this file are sections of `docs/algorithms.md`.
 //!
 //! `π^d(b|s) = exp(h_b/τ) / Σ_c exp(h_c/τ)`, evaluated as the references do: the preferences are divided
 //! by τ first and the largest scaled preference is subtracted before `exp`, which reproduces their
@@ -14,10 +15,10 @@ use pamdp_core::seed::Rng;
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
-/// MPDQN takes its greedy branch (no draw) whenever τ is below this (Correction C4).
+/// MPDQN takes its greedy branch (no draw) whenever τ is below this (§1.4).
 pub const MPDQN_GREEDY_BELOW: f64 = 1e-16;
 
-/// The reference code base's sampling walk and greedy branch (§1, C4, C5).
+/// The reference code base's sampling walk and greedy branch (§1.3, §1.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SoftmaxRule {

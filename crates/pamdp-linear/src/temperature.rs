@@ -1,4 +1,4 @@
-//! Softmax temperature schedules (`algorithms.md` §4.6): τ starts at a value at the beginning
+//! Softmax temperature schedules (`docs/algorithms.md` §4.6): τ starts at a value at the beginning
 //! of a phase and is multiplied by a cooling factor after every episode of the phase.
 
 use serde::{Deserialize, Serialize};

@@ -1,4 +1,4 @@
-//! Accumulating eligibility traces `e_b`, one per discrete action (`algorithms.md` §4).
+//! Accumulating eligibility traces `e_b`, one per discrete action (`docs/algorithms.md` §4).
 
 /// Accumulating traces over `n_actions × n_features`, action-major like [`crate::LinearQ`].
 #[derive(Debug, Clone, PartialEq)]

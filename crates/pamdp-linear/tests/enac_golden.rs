@@ -1,5 +1,6 @@
 //! The eNAC regression and step against the reference batches
-//! (`data/golden/learners/enac_*.json`, learner-goldens.md §3.5, Correction C6).
+//! (`data/golden/learners/enac_*.json`, `docs/algorithms.md` §12; the regression is that of §5.1
+//! and §5.3).
 
 mod common;
 
@@ -155,6 +156,7 @@ fn mpdqn_platform_batches() {
     check_file("enac_mpdqn_platform.json", BaselineFeatures::Constant, false);
 }
 
+/// The ranks of Ψ that `docs/algorithms.md` §5.3 states.
 #[test]
 fn the_recorded_ranks_are_those_of_the_spec() {
     let ranks =

@@ -1,4 +1,4 @@
-//! Golden conformance of the four reference Fourier bases (learner-goldens.md §3.1): feature
+//! Golden conformance of the four reference Fourier bases (`docs/algorithms.md` §3, §12): feature
 //! count, the ordered coefficient vectors, ν, the normalisation bounds, the normalised states and
 //! φ (fast and direct evaluation) for every recorded state.
 //!
@@ -127,7 +127,8 @@ fn mpdqn_platform() {
     check_file("fourier_mpdqn_platform.json", platform_mpdqn(), 26);
 }
 
-/// C1: MPDQN Goal's float32 orientation bounds matter; ORIG's bounds miss its φ by ~1e-7.
+/// MPDQN Goal's float32 orientation bounds matter (`docs/algorithms.md` §3.1); ORIG's bounds miss
+/// its φ by ~1e-7.
 #[test]
 fn mpdqn_goal_needs_float32_bounds() {
     let file = load::<Value>("fourier_mpdqn_goal.json");

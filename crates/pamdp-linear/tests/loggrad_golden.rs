@@ -1,6 +1,6 @@
 //! Conformance of the means and the code's log-gradients `(x − μ) ψ / v_a` (ScoreForm::Code)
 //! with the references' recordings (`data/golden/learners/loggrad_*.json`,
-//! learner-goldens.md §3.4).
+//! `docs/algorithms.md` §6.3, §6.4 and §12).
 
 mod common;
 

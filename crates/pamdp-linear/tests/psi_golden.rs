@@ -1,5 +1,5 @@
 //! Conformance of ψ_a(s), θ0 and the policy means with the references' recordings
-//! (`data/golden/learners/psi_*.json`, learner-goldens.md §3.2).
+//! (`data/golden/learners/psi_*.json`, `docs/algorithms.md` §6.1, §6.2 and §12).
 
 mod common;
 

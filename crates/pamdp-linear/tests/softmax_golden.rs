@@ -1,5 +1,6 @@
 //! The softmax probabilities and the sampling walks against the reference recordings
-//! (`data/golden/learners/softmax_*.json`, learner-goldens.md §3.3, Corrections C4 and C5).
+//! (`data/golden/learners/softmax_*.json`, `docs/algorithms.md` §12; the rules are those of
+//! §1.2–§1.4).
 
 mod common;
 

@@ -2,8 +2,8 @@
 //!
 //! Headless pictures of Goal and Platform episodes. A [`Trajectory`] holds an episode's
 //! decisions and the raw state of every simulated frame; it is recorded from a policy
-//! ([`record_episode`]) or from a golden-format episode ([`from_golden`]). [`render_episode`]
-//! writes, into one directory:
+//! ([`record_episode`]) or from a golden-trajectory episode ([`from_golden`], `docs/domains.md`
+//! §4). [`render_episode`] writes, into one directory:
 //!
 //! * `episode.png` and `episode.svg`: a still of the whole episode (Goal: the half pitch, goal
 //!   and net, the striker's, keeper's and ball's paths, a marker at each decision with its

@@ -1,6 +1,6 @@
 //! [`Trajectory`]: an episode's decisions and the raw state of every simulated frame, recorded
-//! from a policy ([`record_episode`]) or from a golden-format episode ([`from_golden`]), and
-//! written as CSV ([`Trajectory::write_csv`]).
+//! from a policy ([`record_episode`]) or from a golden-trajectory episode ([`from_golden`],
+//! `docs/domains.md` §4), and written as CSV ([`Trajectory::write_csv`]).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -199,9 +199,9 @@ pub fn record_episode(
     record_from_current(env, |obs| policy(obs).map(Some))
 }
 
-/// Records the episode of `golden` (a golden-format or replay-format episode): from its initial
-/// state, with its recorded parameters and its recorded (or zero) noise, on its domain and
-/// variant with the domain's default step limit.
+/// Records the episode of `golden` (a golden-trajectory episode, `docs/domains.md` §4, or one of
+/// `pamdp replay`'s output): from its initial state, with its recorded parameters and its
+/// recorded (or zero) noise, on its domain and variant with the domain's default step limit.
 pub fn from_golden(golden: &GoldenEpisode) -> Result<Trajectory, RenderError> {
     let spec = EnvSpec::new(golden.domain, golden.variant);
     let initial = &golden.initial_state;

@@ -19,7 +19,7 @@ pub struct Args {
     /// Draw an episode of this built-in preset's initial policy (see `pamdp presets`).
     #[arg(long, value_name = "NAME")]
     preset: Option<String>,
-    /// Draw an episode of this golden-format (or `pamdp replay` output) JSON Lines file.
+    /// Draw an episode of this golden-trajectory (or `pamdp replay` output) JSON Lines file.
     #[arg(long, value_name = "FILE.jsonl")]
     replay: Option<PathBuf>,
     /// Which episode of --replay, counting from 0.
@@ -44,7 +44,7 @@ pub struct Args {
 /// Where the episode comes from.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Source {
-    /// The `episode`-th (from 0) line of a golden-format file.
+    /// The `episode`-th (from 0) line of a golden-trajectory file.
     Replay {
         /// The file.
         file: PathBuf,

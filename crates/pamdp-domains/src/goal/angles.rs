@@ -1,4 +1,4 @@
-//! Angle helpers of the Goal simulator (`domains.md` §1.3).
+//! Angle helpers of the Goal simulator (`docs/domains.md` §1.3).
 
 use std::f64::consts::PI;
 

@@ -1,4 +1,4 @@
-//! The Goal domain's constants (`domains.md` §1.1), as the expressions the reference
+//! The Goal domain's constants (`docs/domains.md` §1.1), as the expressions the reference
 //! evaluates — `1 - 0.94` is `0.06000000000000005`, not `0.06`.
 
 /// Length of the full pitch; the field used is `x ∈ [0, PITCH_LENGTH/2]`.
@@ -55,7 +55,7 @@ pub const KEEPER_FOLLOW_POWER: f64 = 8.0;
 /// The player's dash power when running to the ball.
 pub const TO_BALL_POWER: f64 = 10.0;
 
-/// Physical parameters of an entity (`domains.md` §1.1).
+/// Physical parameters of an entity (`docs/domains.md` §1.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EntityConfig {
     /// Acceleration per unit of power.
@@ -80,7 +80,7 @@ pub const PLAYER: EntityConfig =
 pub const BALL: EntityConfig =
     EntityConfig { power_rate: 0.027, size: 0.4, rand: 0.05, accel_max: 2.7, speed_max: 2.7, decay: 0.94 };
 
-/// The gym port's `SCALE_VECTOR` (`domains.md` §1.13): the declared observation box is
+/// The gym port's `SCALE_VECTOR` (`docs/domains.md` §1.13): the declared observation box is
 /// `[-SHIFT, SCALE - SHIFT]` and `(s + SHIFT) / SCALE` maps a state into about `[0, 1]`.
 pub const STATE_SCALE: [f64; 14] = {
     use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! [`GoalEnv`]: the Robot Soccer Goal environment (`domains.md` §1.4, §1.9, §1.12).
+//! [`GoalEnv`]: the Robot Soccer Goal environment (`docs/domains.md` §1.4, §1.9, §1.12).
 
 use pamdp_core::{BoxSpace, Env, EnvError, LiveNoise, Noise, NoiseState, Outcome, ParamAction, ParamActionSpace, Step};
 
@@ -33,7 +33,7 @@ enum Behaviour {
 
 /// Robot Soccer Goal: a striker with the ball against a goalkeeper.
 ///
-/// Actions (`domains.md` §1.5): `0` kick-to(x, y) with `x ∈ [0, 40]`, `y ∈ [-15, 15]`;
+/// Actions (`docs/domains.md` §1.5): `0` kick-to(x, y) with `x ∈ [0, 40]`, `y ∈ [-15, 15]`;
 /// `1` shoot-goal-left(h) and `2` shoot-goal-right(h) with `h ∈ [-7.01, 7.01]` (identical
 /// dynamics). A kick-to decision lasts until the ball is kickable and slow; a shot lasts until
 /// the episode ends. The observation is the raw 14-value state in both variants
@@ -131,7 +131,7 @@ impl<N: Noise> GoalEnv<N> {
         self.recorder.clear();
     }
 
-    /// The initial state of `domains.md` §1.4: the player on the half-way line at a uniform
+    /// The initial state of `docs/domains.md` §1.4: the player on the half-way line at a uniform
     /// height, facing the goal centre with the ball at its feet; the keeper on the ball's line
     /// to the goal.
     fn initial_state(&mut self) -> GoalState {

@@ -1,4 +1,4 @@
-//! The goalkeeper's fixed policy and its starting place (`domains.md` §1.4, §1.8).
+//! The goalkeeper's fixed policy and its starting place (`docs/domains.md` §1.4, §1.8).
 
 use pamdp_core::Noise;
 

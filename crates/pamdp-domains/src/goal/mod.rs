@@ -1,6 +1,6 @@
 //! # Robot Soccer Goal
 //!
-//! The paper's first domain (Masson et al. 2016, §Experiments; `domains.md` §1): a striker
+//! The paper's first domain (Masson et al. 2016, §Experiments; `docs/domains.md` §1): a striker
 //! with the ball on the attacking half of a scaled RoboCup pitch (`x ∈ [0, 20]`,
 //! `y ∈ [-15, 15]`) must score past a goalkeeper with a fixed policy. Three parameterized
 //! actions: kick-to(x, y), shoot-goal-left(h), shoot-goal-right(h). Reproduces

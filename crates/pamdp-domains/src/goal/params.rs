@@ -8,7 +8,7 @@ use crate::variant::Variant;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum KickTarget {
-    /// The reference behaviour (`domains.md` §1.5, §1.15): the simulator receives only the
+    /// The reference behaviour (`docs/domains.md` §1.5, §1.15): the simulator receives only the
     /// first parameter and numpy broadcasting makes the target `(x, x)`; `y` is ignored. The
     /// default, and what the golden trajectories and the paper's results were produced with.
     #[default]

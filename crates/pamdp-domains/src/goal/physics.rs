@@ -1,4 +1,4 @@
-//! Goal physics: noisy acceleration, motion with decay, and collisions (`domains.md` §1.6,
+//! Goal physics: noisy acceleration, motion with decay, and collisions (`docs/domains.md` §1.6,
 //! §1.9, §1.10).
 
 use pamdp_core::Noise;

@@ -1,4 +1,4 @@
-//! The striker's behaviours (`domains.md` §1.7): turning, dashing, kicking.
+//! The striker's behaviours (`docs/domains.md` §1.7): turning, dashing, kicking.
 
 use std::f64::consts::PI;
 

@@ -1,4 +1,4 @@
-//! How a Goal frame ends the episode, and its reward (`domains.md` §1.11).
+//! How a Goal frame ends the episode, and its reward (`docs/domains.md` §1.11).
 
 use super::constants::{GOAL_HALF_WIDTH, GOAL_LINE_X, HALF_PITCH_WIDTH, NET_BACK_X};
 use crate::vec2::Vec2;

@@ -1,4 +1,4 @@
-//! The complete Goal simulator state and its raw 14-value layout (`domains.md` §1.2).
+//! The complete Goal simulator state and its raw 14-value layout (`docs/domains.md` §1.2).
 
 use pamdp_core::EnvError;
 

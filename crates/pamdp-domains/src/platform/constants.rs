@@ -1,4 +1,4 @@
-//! The Platform domain's constants (`domains.md` §2.1), as the reference's expressions.
+//! The Platform domain's constants (`docs/domains.md` §2.1), as the reference's expressions.
 
 use crate::vec2::Vec2;
 

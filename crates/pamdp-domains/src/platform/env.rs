@@ -1,4 +1,4 @@
-//! [`PlatformEnv`]: the Platform environment (`domains.md` §2.7, §2.9, §2.10).
+//! [`PlatformEnv`]: the Platform environment (`docs/domains.md` §2.7, §2.9, §2.10).
 
 use pamdp_core::{BoxSpace, Env, EnvError, LiveNoise, Noise, NoiseState, Outcome, ParamAction, ParamActionSpace, Step};
 
@@ -54,7 +54,7 @@ impl PlatformOutcome {
 
 /// Platform: run, hop and leap over two enemies and two gaps to the end of the level.
 ///
-/// Actions (`domains.md` §2.4): `0` run(p), `p ∈ [0, 30]`, for exactly 20 frames; `1` hop(d),
+/// Actions (`docs/domains.md` §2.4): `0` run(p), `p ∈ [0, 30]`, for exactly 20 frames; `1` hop(d),
 /// `d ∈ [0, 720]`, and `2` leap(d), `d ∈ [0, 430]`, which fly until landing. Each step's
 /// reward is its x displacement divided by 1035, so the return is the fraction of the level
 /// covered; there is no death penalty. Observation: the gym port's scaled 9-vector, or the
@@ -181,7 +181,7 @@ impl<N: Noise> PlatformEnv<N> {
         }
     }
 
-    /// One simulator frame (`domains.md` §2.7); returns the reward and, if it ended, how.
+    /// One simulator frame (`docs/domains.md` §2.7); returns the reward and, if it ended, how.
     #[inline]
     fn frame(&mut self, action: usize, p: f64, xpos: f64) -> (f64, Option<PlatformOutcome>) {
         let PlatformState { pos, vel, enemies } = &mut self.state;

@@ -1,6 +1,6 @@
 //! # Platform
 //!
-//! The paper's second domain (Masson et al. 2016, §Experiments; `domains.md` §2): a
+//! The paper's second domain (Masson et al. 2016, §Experiments; `docs/domains.md` §2): a
 //! side-scroller with three platforms, two gaps and two patrolling enemies. Three
 //! parameterized actions: run(dx), hop(dx), leap(dx). Reproduces `cycraig/gym-platform` (the
 //! default [`crate::Variant::GymPort`]) and the paper author's `WarwickMasson/aaai-platformer`

@@ -1,4 +1,4 @@
-//! What the Platform agent observes (`domains.md` §2.11).
+//! What the Platform agent observes (`docs/domains.md` §2.11).
 
 use super::constants::{
     ENEMY_SPEED, GAP1, GAP2, MAX_DX, MAX_GAP, MAX_HEIGHT, MAX_PLATFORM_WIDTH, PLAYER_SIZE, TOTAL_WIDTH, WIDTH1, WIDTH2,

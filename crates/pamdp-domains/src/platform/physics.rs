@@ -1,4 +1,4 @@
-//! Platform physics: the player's moves and an enemy's patrol (`domains.md` §2.5, §2.6).
+//! Platform physics: the player's moves and an enemy's patrol (`docs/domains.md` §2.5, §2.6).
 
 use pamdp_core::Noise;
 

@@ -1,4 +1,4 @@
-//! The complete Platform simulator state and its raw 8-value layout (`domains.md` §2.2).
+//! The complete Platform simulator state and its raw 8-value layout (`docs/domains.md` §2.2).
 
 use pamdp_core::EnvError;
 
@@ -34,7 +34,7 @@ pub struct PlatformState {
 }
 
 impl PlatformState {
-    /// The deterministic start (`domains.md` §2.3): the player at (0, 40) at rest, each enemy
+    /// The deterministic start (`docs/domains.md` §2.3): the player at (0, 40) at rest, each enemy
     /// at the right end of its platform moving left at full speed.
     pub fn initial() -> Self {
         Self {

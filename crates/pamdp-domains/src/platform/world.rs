@@ -1,4 +1,4 @@
-//! The level's fixed geometry and the player's contacts with it (`domains.md` §2.1, §2.8).
+//! The level's fixed geometry and the player's contacts with it (`docs/domains.md` §2.1, §2.8).
 
 use super::constants::{ENEMY_SIZE, GAP1, GAP2, HEIGHTS, PLATFORM_HEIGHT, PLAYER_SIZE, WIDTH1, WIDTH2, WIDTH3};
 use crate::vec2::Vec2;

@@ -1,4 +1,4 @@
-//! The golden trajectory format (`golden-format.md`): one episode per JSON line.
+//! The golden trajectory format (`docs/domains.md` §4.2–§4.4): one episode per JSON line.
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

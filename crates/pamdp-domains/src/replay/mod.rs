@@ -1,6 +1,6 @@
-//! Golden-trajectory replay: read episodes in the golden format (`golden-format.md`), replay
-//! each one from its `initial_state` with its parameters and its recorded (or zero) noise, and
-//! compare the result with what the reference recorded.
+//! Golden-trajectory replay: read episodes in the golden format (`docs/domains.md` §4.2–§4.4),
+//! replay each one from its `initial_state` with its parameters and its recorded (or zero) noise
+//! (§4.6), and compare the result with what the reference recorded (§4.8).
 //!
 //! ```
 //! use pamdp_core::Tolerance;

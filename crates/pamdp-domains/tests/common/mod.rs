@@ -1,6 +1,6 @@
 //! Fixtures shared by the integration tests and the benches.
 
-/// The gym port's Goal start after `env.seed(3); env.reset()` (`domains.md` §1.14).
+/// The gym port's Goal start after `env.seed(3); env.reset()` (`docs/domains.md` §1.14).
 pub const GOAL_SEED3_START: [f64; 14] = [
     0.0,
     -7.426420345716935,

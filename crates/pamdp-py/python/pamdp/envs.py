@@ -108,7 +108,7 @@ class PamdpEnv(gym.Env):
     def reset_to_state(self, state: Any, noise: list[list[float]] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts an episode from the raw simulator ``state`` (the golden files' layout).
 
-        ``noise`` lists the unit draws each step consumes (``golden-format.md``); ``None``
+        ``noise`` lists the unit draws each step consumes (``docs/domains.md`` §4.1, §4.4); ``None``
         runs the noise-free dynamics. A step whose draws do not fit raises
         :class:`pamdp.ReplayMismatch`. The next :meth:`reset` returns to the seeded stream,
         which the replayed episode does not touch.
