@@ -245,13 +245,16 @@ impl FourierBasis {
     pub fn eval(&mut self, s: &[f64], out: &mut [f64]) {
         self.check_lengths(s, out);
         self.fill_tables(s);
-        (out[0], self.sin_phi[0]) = (1.0, 0.0);
-        for (i, (&p, &t)) in self.parent.iter().zip(&self.last).enumerate().skip(1) {
-            let (p, t) = (p as usize, t as usize);
-            let (c, sn) = (self.cos_table[t], self.sin_table[t]);
-            let (re, im) = (out[p], self.sin_phi[p]);
+        let n = out.len();
+        let (parent, last, sin_phi) = (&self.parent[..n], &self.last[..n], &mut self.sin_phi[..n]);
+        let (cos_table, sin_table) = (&self.cos_table[..], &self.sin_table[..]);
+        (out[0], sin_phi[0]) = (1.0, 0.0);
+        for i in 1..n {
+            let (p, t) = (parent[i] as usize, last[i] as usize);
+            let (c, sn) = (cos_table[t], sin_table[t]);
+            let (re, im) = (out[p], sin_phi[p]);
             out[i] = re * c - im * sn;
-            self.sin_phi[i] = re * sn + im * c;
+            sin_phi[i] = re * sn + im * c;
         }
     }
 
