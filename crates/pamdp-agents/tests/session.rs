@@ -2,9 +2,10 @@
 //! training at once, a restart runs the schedule again on the learned weights, evaluation runs
 //! on its own stream, and observations are checked.
 
+use std::collections::BTreeSet;
 use std::ops::ControlFlow;
 
-use pamdp_agents::{AgentPreset, Seeds, Session};
+use pamdp_agents::{AgentPreset, Seeds, Session, registry};
 use pamdp_core::{EpisodeRecord, ObservationError, ParamAction, TrainStop};
 
 fn session(name: &str, seed: u64) -> Session {
@@ -97,4 +98,19 @@ fn observations_of_the_wrong_length_or_not_finite_are_refused() {
     assert_eq!(train(&mut s, 3, None).len(), 3 + 1 + 50, "MPDQN's loop: budget + 1 Sarsa episodes, one eNAC update");
     let stop = s.train(0, &mut |_, _| ControlFlow::Continue(())).unwrap();
     assert_eq!(stop, TrainStop::Budget, "no episodes more is nothing to do");
+}
+
+#[test]
+fn every_record_carries_one_of_its_familys_phases_and_every_phase_occurs() {
+    let mut used = BTreeSet::new();
+    for name in registry::preset_names() {
+        let mut s = session(name, 1);
+        let budget = AgentPreset::builtin(name).unwrap().min_episodes() + 120;
+        let seen: BTreeSet<&str> = train(&mut s, budget, None).iter().map(|r| r.phase).collect();
+        let phases: BTreeSet<&str> = s.phases().iter().copied().collect();
+        assert!(!seen.is_empty() && seen.is_subset(&phases), "{name}: {seen:?} not within {phases:?}");
+        used.extend(seen);
+    }
+    let all: BTreeSet<&str> = registry::families().iter().flat_map(|f| f.phases().iter().copied()).collect();
+    assert_eq!(used, all, "every phase label is used by some preset");
 }

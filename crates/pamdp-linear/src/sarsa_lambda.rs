@@ -10,7 +10,9 @@
 use pamdp_core::ParamError;
 use serde::{Deserialize, Serialize};
 
-use crate::linear_q::{LinearQ, dot, dot_scaled};
+use crate::linear_q::LinearQ;
+#[cfg(doc)]
+use crate::linear_q::dot;
 use crate::traces::AccumulatingTraces;
 
 /// The step size α of the weight update (§4.3).
@@ -169,9 +171,6 @@ pub struct SarsaLambda {
     traces: AccumulatingTraces,
     inv_nu: Vec<f64>,
     alpha: f64,
-    /// Scratch for the adaptive bound: the updated traces `e'_a` and `e'_{a'}`, computed before
-    /// anything is changed.
-    bound_traces: [Vec<f64>; 2],
 }
 
 impl SarsaLambda {
@@ -182,14 +181,11 @@ impl SarsaLambda {
             StepSize::Fixed { alpha } => alpha,
             StepSize::Decaying { alpha0, .. } | StepSize::Adaptive { alpha0, .. } => alpha0,
         };
-        let adaptive = matches!(params.alpha, StepSize::Adaptive { .. });
-        let scratch = || if adaptive { vec![0.0; nu.len()] } else { Vec::new() };
         Self {
             params,
             traces: AccumulatingTraces::zeros(n_actions, nu.len()),
             inv_nu: nu.iter().map(|v| 1.0 / v).collect(),
             alpha,
-            bound_traces: [scratch(), scratch()],
         }
     }
 
@@ -269,26 +265,38 @@ impl SarsaLambda {
     }
 
     /// The adaptive bound's β of `form`, from the traces as this step's decay and accumulation
-    /// will leave them (computed into scratch, nothing changed):
+    /// will leave them, `e'_a = λγ e_a + φ` and `e'_{a'}` (`λγ e_{a'}`, or `e'_a` if `a' = a`),
+    /// computed on the fly (nothing is changed):
     /// ORIG `γ (e'_{a'}·φ') − e'_a·φ`; MPDQN `−e'_a·(φ/ν) + [not terminal] Γ e'_{a'}·(φ'/ν)`.
-    fn bound(&mut self, form: AlphaBound, decay: f64, discount: f64, terminal: bool, t: &Transition<'_>) -> f64 {
-        let [e_a, e_next] = &mut self.bound_traces;
-        for ((e, &old), &p) in e_a.iter_mut().zip(self.traces.trace(t.action)).zip(t.phi) {
-            *e = old * decay + p;
-        }
-        if t.action_next == t.action {
-            e_next.copy_from_slice(e_a);
-        } else {
-            for (e, &old) in e_next.iter_mut().zip(self.traces.trace(t.action_next)) {
-                *e = old * decay;
+    /// Each product sums its terms in [`dot`]'s lane order, so β is bit for bit that of the dot
+    /// products of the updated traces.
+    fn bound(&self, form: AlphaBound, decay: f64, discount: f64, terminal: bool, t: &Transition<'_>) -> f64 {
+        let (phi, phi_next) = (t.phi, t.phi_next);
+        let old_a = self.traces.trace(t.action);
+        // Σ e'_a,i · y_i · s_i and Σ e'_{a'},i · y_i · s_i, the updated traces formed term by term.
+        let updated_a = |y: &[f64], s: &[f64]| lane_sum(old_a, phi, y, s, |o, p, y, s| (o * decay + p) * (y * s));
+        let updated_next = |y: &[f64], s: &[f64]| {
+            if t.action_next == t.action {
+                updated_a(y, s)
+            } else {
+                lane_sum(self.traces.trace(t.action_next), phi, y, s, |o, _, y, s| (o * decay) * (y * s))
             }
-        }
+        };
         match form {
-            AlphaBound::Orig => self.params.gamma * dot(e_next, t.phi_next) - dot(e_a, t.phi),
+            AlphaBound::Orig => {
+                // Unscaled: s = y and the term is e·y, as `dot` forms it.
+                let a = lane_sum(old_a, phi, phi, phi, |o, p, y, _| (o * decay + p) * y);
+                let next = if t.action_next == t.action {
+                    lane_sum(old_a, phi, phi_next, phi_next, |o, p, y, _| (o * decay + p) * y)
+                } else {
+                    lane_sum(self.traces.trace(t.action_next), phi, phi_next, phi_next, |o, _, y, _| (o * decay) * y)
+                };
+                self.params.gamma * next - a
+            }
             AlphaBound::Mpdqn => {
-                let mut beta = -dot_scaled(e_a, t.phi, &self.inv_nu);
+                let mut beta = -updated_a(phi, &self.inv_nu);
                 if !terminal {
-                    beta += discount * dot_scaled(e_next, t.phi_next, &self.inv_nu);
+                    beta += discount * updated_next(phi_next, &self.inv_nu);
                 }
                 beta
             }
@@ -296,9 +304,42 @@ impl SarsaLambda {
     }
 }
 
+/// `Σ_i term(old_i, p_i, y_i, s_i)` over four equally long slices, summed as [`dot`] sums its
+/// products: four interleaved lanes over the complete groups of four, then the rest in order.
+#[inline]
+fn lane_sum(old: &[f64], p: &[f64], y: &[f64], s: &[f64], term: impl Fn(f64, f64, f64, f64) -> f64) -> f64 {
+    debug_assert!(old.len() == p.len() && p.len() == y.len() && y.len() == s.len());
+    let mut lanes = [0.0; 4];
+    let (oc, or) = old.as_chunks::<4>();
+    let (pc, pr) = p.as_chunks::<4>();
+    let (yc, yr) = y.as_chunks::<4>();
+    let (sc, sr) = s.as_chunks::<4>();
+    for (((o, p), y), s) in oc.iter().zip(pc).zip(yc).zip(sc) {
+        for k in 0..4 {
+            lanes[k] += term(o[k], p[k], y[k], s[k]);
+        }
+    }
+    let tail: f64 = or.iter().zip(pr).zip(yr).zip(sr).map(|(((&o, &p), &y), &s)| term(o, p, y, s)).sum();
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lane_sum_adds_in_the_order_of_dot() {
+        use crate::linear_q::{dot, dot_scaled};
+        for n in 0..13 {
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin() * 1e3 + 0.1).collect();
+            let y: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos() / 3.0).collect();
+            let s: Vec<f64> = (0..n).map(|i| 1.0 / (i as f64 + 1.5)).collect();
+            let plain = lane_sum(&x, &x, &y, &y, |o, _, y, _| o * y);
+            assert_eq!(plain.to_bits(), dot(&x, &y).to_bits(), "n = {n}");
+            let scaled = lane_sum(&x, &x, &y, &s, |o, _, y, s| o * (y * s));
+            assert_eq!(scaled.to_bits(), dot_scaled(&x, &y, &s).to_bits(), "n = {n}");
+        }
+    }
 
     fn params(alpha: StepSize) -> SarsaParams {
         SarsaParams {

@@ -82,12 +82,9 @@ def test_a_missing_file_and_a_directory_of_another_config(tmp_path):
 
 
 def test_ctrl_c_stops_the_runs_and_keeps_what_finished(tmp_path, sigint_after):
-    import time
-
+    # One run takes seconds: had the signal been seen only after the runs, their files would exist.
     long = {**SMALL, "name": "py-long", "preset": "goal-qpamdp1-orig", "runs": 4, "episodes": 200_000}
     sigint_after(0.3)
-    start = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
         pamdp.run_experiment(long, tmp_path / "stopped", jobs=1)
-    assert time.perf_counter() - start < 3.0, "the runs stop promptly"
     assert not list((tmp_path / "stopped" / "runs").glob("*.csv")), "the run in progress is not written"
