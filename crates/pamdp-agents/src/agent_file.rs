@@ -25,7 +25,7 @@ use pamdp_domains::{Domain, Variant};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::files::write_atomically;
+use crate::files::{FileError, write_atomically};
 use crate::preset::AgentPreset;
 
 /// The value of the `format` field of every agent file.
@@ -119,13 +119,8 @@ struct Version1 {
 #[derive(Debug, thiserror::Error)]
 pub enum AgentFileError {
     /// Reading or writing failed.
-    #[error("{path}: {cause}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The operating system's error.
-        cause: std::io::Error,
-    },
+    #[error(transparent)]
+    Io(#[from] FileError),
     /// The file is not a usable agent file (corrupted, truncated, edited, another kind of file).
     #[error("{path}: not a valid pamdp agent file: {message}")]
     Malformed {
@@ -181,8 +176,7 @@ impl AgentFile {
     /// has the fields of its version. Whether its contents fit together is checked when a session
     /// is built from it.
     pub fn load(path: &Path) -> Result<Self, AgentFileError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|cause| AgentFileError::Io { path: path.to_path_buf(), cause })?;
+        let text = std::fs::read_to_string(path).map_err(|cause| FileError::new(path, cause))?;
         let value: Value = serde_json::from_str(&text).map_err(|e| AgentFileError::malformed(path, e))?;
         Self::from_json(value, path)
     }
@@ -241,7 +235,7 @@ impl AgentFile {
             out.write_all(text.as_bytes())?;
             out.write_all(b"\n")
         })
-        .map_err(|e| AgentFileError::Io { path: e.path, cause: e.cause })
+        .map_err(AgentFileError::from)
     }
 
     /// The file's contents in the current format version, as JSON; `path` names the file in

@@ -47,7 +47,7 @@ pub struct EpisodeRow {
     /// The 0-based index of the training episode.
     pub episode: u64,
     /// The phase's label (the learner family's, e.g. `init` or `enac`).
-    pub phase: String,
+    pub phase: &'static str,
     /// The undiscounted return.
     pub ret: f64,
     /// Whether the episode ended in the task's success.
@@ -66,7 +66,7 @@ impl EpisodeRow {
     pub fn from_record(record: &EpisodeRecord, metric: Metric) -> Self {
         Self {
             episode: record.episode,
-            phase: record.phase.to_owned(),
+            phase: record.phase,
             ret: record.ret,
             success: record.success,
             distance: match metric {
@@ -171,7 +171,7 @@ pub fn parse_episodes(bytes: &[u8], path: &Path) -> Result<Vec<EpisodeRow>, CsvE
 fn parse_episode_row(fields: &Fields<'_, 7>) -> Result<EpisodeRow, CsvError> {
     Ok(EpisodeRow {
         episode: fields.number(0)?,
-        phase: phase(fields, 1)?.to_owned(),
+        phase: phase(fields, 1)?,
         ret: fields.number(2)?,
         success: fields.flag(3)?,
         distance: fields.optional_number(4)?,
@@ -212,10 +212,10 @@ pub fn parse_evals(bytes: &[u8], path: &Path) -> Result<Vec<EvalRow>, CsvError> 
 }
 
 /// Column `column` as a phase label some family's learners write (or an earlier label).
-fn phase<'a, const N: usize>(fields: &'a Fields<'_, N>, column: usize) -> Result<&'a str, CsvError> {
+fn phase<const N: usize>(fields: &Fields<'_, N>, column: usize) -> Result<&'static str, CsvError> {
     let value = fields.text(column);
-    if registry::phases().any(|phase| phase == value) || EARLIER_PHASE_LABELS.contains(&value) {
-        return Ok(value);
+    if let Some(label) = registry::phases().chain(EARLIER_PHASE_LABELS).find(|&label| label == value) {
+        return Ok(label);
     }
     let known: Vec<&str> = registry::phases().collect();
     Err(fields.error(format!(

@@ -118,11 +118,6 @@ pub fn families() -> &'static [&'static dyn Family] {
     &FAMILIES
 }
 
-/// The family named `name`.
-pub fn family(name: &str) -> Option<&'static dyn Family> {
-    families().iter().copied().find(|f| f.name() == name)
-}
-
 /// The family that implements the algorithm kind `kind`.
 pub fn family_of_algorithm(kind: &str) -> Option<&'static dyn Family> {
     families().iter().copied().find(|f| f.algorithms().contains(&kind))

@@ -12,11 +12,10 @@ use std::path::Path;
 
 use pamdp_core::seed::{Rng, rng_from_seed};
 use pamdp_core::{
-    ActMode, EpisodeRecord, EvalError, EvalSummary, LearnError, Learner, NoiseState, ObservationError, ParamAction,
+    ActMode, EpisodeRecord, EvalError, EvalSummary, LearnError, Learner, ObservationError, ParamAction, ParamError,
     Policy, TrainStop, Weights, evaluate_greedy,
 };
 use pamdp_domains::{BoxedEnv, EnvSpec};
-use serde_json::Value;
 
 use crate::agent_file::{AgentFile, AgentFileError, SavedLearner, SessionState};
 use crate::preset::{AgentPreset, PresetError};
@@ -154,6 +153,12 @@ impl Session {
         file.save(path)
     }
 
+    /// Whether `episodes` more episodes bring the current run to the schedule's first update; if
+    /// not, why (such a run is allowed: it can go on later).
+    pub fn check_more_episodes(&self, episodes: u64) -> Result<(), ParamError> {
+        self.preset.check_budget(self.budget.saturating_add(episodes))
+    }
+
     /// Trains `episodes` more episodes of the current run (its budget grows by `episodes`: under a
     /// budget rule that overshoots, the run meets the grown budget as one run would), handing every
     /// episode's record to `sink`, which can stop training early. A budget may end before the
@@ -163,27 +168,28 @@ impl Session {
         episodes: u64,
         sink: &mut dyn FnMut(&EpisodeRecord, &mut Evaluator<'_>) -> ControlFlow<()>,
     ) -> Result<TrainStop, LearnError> {
-        let budget = self.budget.saturating_add(episodes);
-        let stop = self.train_until(budget, sink)?;
-        self.budget = match stop {
-            TrainStop::Budget => budget,
-            TrainStop::Sink => self.learner.episodes(),
-        };
-        Ok(stop)
+        self.train_until(self.budget.saturating_add(episodes), sink)
     }
 
     /// Trains until the current run has met `budget` training episodes (counted from the run's
-    /// start) or `sink` stops it; the budget the run continues from is not changed.
+    /// start) or `sink` stops it. The run's budget is then `budget`, or, if the sink stopped
+    /// training, the episodes trained so far (what [`Session::train`] and a saved session go on
+    /// from).
     pub fn train_until(
         &mut self,
         budget: u64,
         sink: &mut dyn FnMut(&EpisodeRecord, &mut Evaluator<'_>) -> ControlFlow<()>,
     ) -> Result<TrainStop, LearnError> {
         let Self { learner, env, eval_env, trained_episodes, .. } = self;
-        learner.train(env.as_mut(), budget, &mut |record, policy| {
+        let stop = learner.train(env.as_mut(), budget, &mut |record, policy| {
             *trained_episodes += 1;
             sink(record, &mut Evaluator { policy, env: eval_env })
-        })
+        })?;
+        self.budget = match stop {
+            TrainStop::Budget => budget,
+            TrainStop::Sink => self.learner.episodes(),
+        };
+        Ok(stop)
     }
 
     /// Starts a new run on the learned weights: the learner's schedule and the run's budget start
@@ -262,16 +268,6 @@ impl Session {
 
     /// The phase labels of the learner's records.
     pub fn phases(&self) -> &'static [&'static str] {
-        self.learner.phases()
-    }
-
-    /// The state of the training environment's stream.
-    pub fn env_noise(&self) -> Option<NoiseState> {
-        self.env.noise_state()
-    }
-
-    /// The learner's complete state.
-    pub fn learner_state(&self) -> Result<Value, serde_json::Error> {
-        self.learner.state()
+        self.preset.family().phases()
     }
 }

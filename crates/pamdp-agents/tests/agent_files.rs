@@ -180,5 +180,5 @@ fn an_agent_for_another_domain_is_named() {
     let err = saved.expect_domain(Domain::Platform, &path).unwrap_err();
     assert_eq!(err.to_string(), format!("{}: the agent was trained on goal, not platform", path.display()));
     let missing = AgentFile::load(&dir.path().join("missing.json")).unwrap_err();
-    assert!(matches!(missing, AgentFileError::Io { .. }) && missing.to_string().contains("missing.json"));
+    assert!(matches!(missing, AgentFileError::Io(_)) && missing.to_string().contains("missing.json"));
 }

@@ -61,6 +61,24 @@ fn training_in_parts_equals_training_at_once_under_both_budget_rules() {
 }
 
 #[test]
+fn training_to_a_budget_leaves_the_session_at_that_budget() {
+    for name in ["goal-qpamdp1-orig", "goal-qpamdp-mpdqn"] {
+        let whole = train(&mut session(name, 2), 4200, None);
+        let mut parts = session(name, 2);
+        let mut records = Vec::new();
+        parts
+            .train_until(4100, &mut |r, _| {
+                records.push(*r);
+                ControlFlow::Continue(())
+            })
+            .unwrap();
+        assert_eq!(parts.budget(), 4100, "{name}");
+        records.extend(train(&mut parts, 100, None));
+        assert_eq!(records, whole, "{name}: train_until then train");
+    }
+}
+
+#[test]
 fn a_restart_runs_the_schedule_again_on_the_learned_weights() {
     let mut s = session("goal-qpamdp1-orig", 5);
     train(&mut s, 2100, None);

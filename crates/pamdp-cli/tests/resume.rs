@@ -51,3 +51,27 @@ fn a_resume_takes_its_seed_from_the_file_and_refuses_a_missing_one() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-agent.json"));
 }
+
+#[test]
+fn an_experiments_saved_agent_resumes_where_its_run_ended() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let experiment = |name: &str, episodes: u64| {
+        let config = d.join(format!("{name}.toml"));
+        let text = format!("name = \"{name}\"\npreset = \"goal-qpamdp-mpdqn\"\nruns = 1\nepisodes = {episodes}\n");
+        std::fs::write(&config, text).unwrap();
+        let out_dir = d.join(name);
+        let out = pamdp(&["run", config.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--save-agents"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        out_dir
+    };
+    let short = experiment("short", 4100);
+    let long = experiment("long", 4400);
+    let agent = short.join("agents/run-000.json");
+    train(d, "resumed", &["--resume", agent.to_str().unwrap()], 300);
+    let resumed = rows(&d.join("resumed.csv"));
+    let long_rows = rows(&long.join("runs/run-000.csv"));
+    let ran = rows(&short.join("runs/run-000.csv")).len();
+    assert!(!resumed.is_empty() && ran + resumed.len() == long_rows.len(), "{ran} + {} episodes", resumed.len());
+    assert!(resumed == long_rows[ran..], "the resumed episodes are those of the longer run");
+}

@@ -59,13 +59,6 @@ pub trait Learner: Send + Sync {
     /// The training episodes of the current run so far: the `episode` of the next record.
     fn episodes(&self) -> u64;
 
-    /// The smallest budget of a run in which the algorithm does what it is for (e.g. one update).
-    /// Training in parts may stop below it; a whole run's budget should not.
-    fn min_budget(&self) -> u64;
-
-    /// The phase labels its records use.
-    fn phases(&self) -> &'static [&'static str];
-
     /// Trains on `env` until the run has met `budget` training episodes (counted from the start
     /// of the run, not of this call) or `sink` returns [`ControlFlow::Break`] after an episode.
     /// Every training episode is handed to `sink` with the policy as the episode left it (e.g.

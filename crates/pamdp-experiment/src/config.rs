@@ -162,6 +162,30 @@ pub struct ResolvedConfig {
 }
 
 impl ResolvedConfig {
+    /// Whether results of `other` are results of this config: every field but
+    /// `checkpoint_every` (which decides only how often a run saves itself) is equal.
+    pub fn same_results_as(&self, other: &Self) -> bool {
+        let Self { name, label, runs, episodes, seed, checkpoint_every: _, evaluation, summary, preset } = self;
+        (name, label, runs, episodes, seed, evaluation, summary, preset)
+            == (
+                &other.name,
+                &other.label,
+                &other.runs,
+                &other.episodes,
+                &other.seed,
+                &other.evaluation,
+                &other.summary,
+                &other.preset,
+            )
+    }
+
+    /// The config as TOML, the format it is written in. A preset field without a value (JSON's
+    /// `null`, e.g. `max_steps` for no step limit) is left out, as TOML has no null.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        let value = serde_json::to_value(self).map_err(<toml::ser::Error as serde::ser::Error>::custom)?;
+        toml::to_string(&without_nulls(value))
+    }
+
     /// Where `pamdp run` writes the results when no directory is given: `results/NAME`.
     pub fn default_dir(&self) -> PathBuf {
         Path::new("results").join(&self.name)
@@ -234,6 +258,18 @@ fn merge_overrides(preset: &AgentPreset, overrides: &toml::Table) -> Result<Agen
     let patch =
         serde_json::to_value(overrides).map_err(|e| OverrideError { key: String::new(), message: e.to_string() })?;
     preset.with_overrides(&patch)
+}
+
+/// `value` with every null object member removed, recursively.
+fn without_nulls(value: serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    match value {
+        Value::Object(map) => {
+            Value::Object(map.into_iter().filter(|(_, v)| !v.is_null()).map(|(k, v)| (k, without_nulls(v))).collect())
+        }
+        Value::Array(items) => Value::Array(items.into_iter().map(without_nulls).collect()),
+        other => other,
+    }
 }
 
 #[cfg(test)]

@@ -45,12 +45,12 @@ pub fn evals_path(dir: &Path, run: usize) -> PathBuf {
 
 /// The saved agent of run `run` in `dir`.
 pub fn agent_path(dir: &Path, run: usize) -> PathBuf {
-    dir.join("agents").join(format!("run-{run:03}.json"))
+    dir.join("agents").join(run_file_name(run)).with_extension("json")
 }
 
 /// The checkpoint of run `run` in `dir`.
 pub fn checkpoint_path(dir: &Path, run: usize) -> PathBuf {
-    dir.join("checkpoints").join(format!("run-{run:03}.json"))
+    dir.join("checkpoints").join(run_file_name(run)).with_extension("json")
 }
 
 /// Whether run `run` is complete in `dir`.
@@ -189,7 +189,7 @@ fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, Expe
     let mismatch = |message: String| ExperimentError::Mismatch { path: dir.to_path_buf(), message };
     let mut earlier_seconds = 0.0;
     match Manifest::read(dir)? {
-        Some(existing) if existing.config == *config => earlier_seconds = existing.wall_seconds,
+        Some(existing) if existing.config.same_results_as(config) => earlier_seconds = existing.wall_seconds,
         Some(existing) if !force => {
             return Err(mismatch(format!(
                 "holds results of a different config (experiment `{}`, {} runs × {} episodes, seed {}); use another \
@@ -290,7 +290,7 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport,
     })?;
     let config = read_config(first)?;
     for dir in &shards[1..] {
-        if read_config(dir)? != config {
+        if !read_config(dir)?.same_results_as(&config) {
             return Err(ExperimentError::Mismatch {
                 path: dir.clone(),
                 message: format!(

@@ -236,10 +236,13 @@ fn a_run_killed_mid_way_resumes_from_its_last_checkpoint_to_the_same_files() {
     let agents = |dir: &Path| -> Vec<Vec<u8>> {
         (0..4).map(|run| std::fs::read(dir.join(format!("agents/run-{run:03}.json"))).unwrap()).collect()
     };
-    // One run at a time; stopped at episode 1370 of run 0 (checkpoints at 300, 600, …, 1200), then
-    // again inside run 2 after resuming.
+    // One run at a time; `cancelled` is asked before each run and after every episode. Stopped in
+    // run 0 near episode 1370 (checkpoints at 300, 600, …, 1200), then, resumed from 1200, after
+    // 5000 more questions: run 0's last 950 episodes, run 1's 2150, and about 1900 of run 2 (its
+    // last checkpoint at 1800). Counting from scratch instead, the second stop would fall near
+    // episode 700 of run 2, and the last run would go on from 600.
     let killed = tmp.path().join("killed");
-    for after in [1370, 2150 + 2150 + 700] {
+    for after in [1370, 950 + 2150 + 1900] {
         let stop = StopAtEpisode { after, asked: 0.into() };
         let err = run_experiment(&checkpointed, &killed, &with_agents(1), &stop).unwrap_err();
         assert!(matches!(err, ExperimentError::Interrupted), "{err}");
@@ -248,7 +251,10 @@ fn a_run_killed_mid_way_resumes_from_its_last_checkpoint_to_the_same_files() {
     }
     let text = std::fs::read_to_string(killed.join("checkpoints/run-002.json")).unwrap();
     assert!(text.contains("\"run\":2") && text.contains("episode,phase,return"), "{}", &text[..200]);
-    run_experiment(&checkpointed, &killed, &with_agents(2), &NoProgress).unwrap();
+    let rest = StopAtEpisode { after: usize::MAX, asked: 0.into() };
+    run_experiment(&checkpointed, &killed, &with_agents(2), &rest).unwrap();
+    let trained = rest.asked.load(std::sync::atomic::Ordering::SeqCst);
+    assert_eq!(trained, 2 + 350 + 2150, "run 2 goes on from its checkpoint at 1800, run 3 from the start");
     assert_eq!(results(&killed), results(&whole), "the same files as an uninterrupted run");
     assert_eq!(agents(&killed), agents(&whole), "the same agents as an uninterrupted run");
     assert_eq!(
@@ -256,4 +262,15 @@ fn a_run_killed_mid_way_resumes_from_its_last_checkpoint_to_the_same_files() {
         0,
         "finished runs drop their checkpoints"
     );
+}
+
+#[test]
+fn checkpointing_or_not_is_the_same_experiment() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plain = ResolvedConfig { runs: 2, ..config() };
+    let checkpointed = ResolvedConfig { checkpoint_every: 500, ..plain.clone() };
+    let dir = tmp.path().join("d");
+    run_experiment(&checkpointed, &dir, &request(1, Shard::ALL), &NoProgress).unwrap();
+    let again = run_experiment(&plain, &dir, &request(1, Shard::ALL), &NoProgress).unwrap();
+    assert_eq!((again.computed.len(), again.skipped), (0, vec![0, 1]), "the runs are kept, not refused");
 }

@@ -24,8 +24,8 @@ const EVAL_SUMMARY_HEADER: &str = "at_episode,n,mean_return,mean_return_se,succe
 /// Values whose text form is easy to get wrong.
 const AWKWARD: [f64; 8] = [0.1 + 0.2, 1e-300, -0.0, 5e-324, f64::MAX, -123.456, 1.0 / 3.0, 0.0];
 
-fn episode(episode: u64, phase: &str, ret: f64, distance: Option<f64>) -> EpisodeRow {
-    EpisodeRow { episode, phase: phase.to_owned(), ret, success: ret > 0.5, distance, decisions: 3, frames: 41 }
+fn episode(episode: u64, phase: &'static str, ret: f64, distance: Option<f64>) -> EpisodeRow {
+    EpisodeRow { episode, phase, ret, success: ret > 0.5, distance, decisions: 3, frames: 41 }
 }
 
 fn awkward_episodes() -> Vec<EpisodeRow> {

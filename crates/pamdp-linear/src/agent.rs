@@ -40,7 +40,6 @@ struct Scratch {
     phi_next: Vec<f64>,
     preferences: Vec<f64>,
     probabilities: Vec<f64>,
-    params: Vec<f64>,
     action: ParamAction,
 }
 
@@ -51,7 +50,7 @@ impl LinearAgent {
         let policy = GaussianPolicy::new(policy)?;
         let k = policy.num_actions();
         let n = basis.len();
-        let max_dim = (0..k).map(|a| policy.param_dim(a)).max().unwrap_or(0);
+        let max_dim = max_param_dim(&policy);
         let obs_len = basis.input_dim().max(policy.input_dim());
         let scratch = Scratch {
             obs: vec![0.0; obs_len],
@@ -60,7 +59,6 @@ impl LinearAgent {
             phi_next: vec![0.0; n],
             preferences: vec![0.0; k],
             probabilities: vec![0.0; k],
-            params: vec![0.0; max_dim],
             action: ParamAction { index: 0, params: Vec::with_capacity(max_dim) },
         };
         Ok(Self { basis, omega: LinearQ::zeros(k, n), policy, rule, scratch })
@@ -119,11 +117,8 @@ impl LinearAgent {
 
     /// Makes `obs` the current observation `s` and computes φ(s) and the preferences `h(s)`.
     pub(crate) fn observe(&mut self, obs: &[f64]) {
-        let s = &mut self.scratch;
-        let n = s.obs.len();
-        s.obs.copy_from_slice(&obs[..n]);
-        self.basis.eval(&s.obs, &mut s.phi);
-        self.omega.values(&s.phi, &mut s.preferences);
+        self.observe_next(obs);
+        self.advance();
     }
 
     /// Makes `obs` the next observation `s'` of a Sarsa update and computes φ(s') and `h(s')`
@@ -157,19 +152,24 @@ impl LinearAgent {
     /// `(a, x)` with x sampled from π^a_θ(·|s) of the current observation.
     pub(crate) fn sample_params(&mut self, a: usize, rng: &mut Rng) -> &ParamAction {
         let s = &mut self.scratch;
-        let dim = self.policy.param_dim(a);
-        self.policy.sample(a, &s.obs, rng, &mut s.params[..dim]);
-        s.action.set(a, &s.params[..dim]);
+        s.action.index = a;
+        s.action.params.resize(self.policy.param_dim(a), 0.0);
+        self.policy.sample(a, &s.obs, rng, &mut s.action.params);
         &s.action
     }
 
     /// `(a, θ_aᵀψ_a(s))` of the current observation.
     fn mean_params(&mut self, a: usize) -> &ParamAction {
         let s = &mut self.scratch;
-        let dim = self.policy.param_dim(a);
-        self.policy.mean(a, &s.obs, &mut s.params[..dim]);
-        s.action.set(a, &s.params[..dim]);
+        s.action.index = a;
+        s.action.params.resize(self.policy.param_dim(a), 0.0);
+        self.policy.mean(a, &s.obs, &mut s.action.params);
         &s.action
+    }
+
+    /// The longest parameter vector of any action.
+    pub(crate) fn max_param_dim(&self) -> usize {
+        max_param_dim(&self.policy)
     }
 
     /// The action last chosen.
@@ -250,6 +250,11 @@ impl Policy for LinearAgent {
         action.set(chosen.index, &chosen.params);
         Ok(())
     }
+}
+
+/// The longest parameter vector of any of `policy`'s actions.
+fn max_param_dim(policy: &GaussianPolicy) -> usize {
+    (0..policy.num_actions()).map(|a| policy.param_dim(a)).max().unwrap_or(0)
 }
 
 #[cfg(test)]

@@ -7,13 +7,13 @@
 //! solution the same way, so the update is identical.
 
 use pamdp_core::seed::Rng;
-use pamdp_core::{Env, ParamError};
+use pamdp_core::{Env, EpisodeStats, ParamError};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
 use crate::budget::{BudgetRule, Position};
 use crate::enac::{BaselineFeatures, EnacBatchState, EnacParams, EnacUpdate, Gradient, apply_step};
-use crate::episode::{EpisodeError, Played};
+use crate::episode::EpisodeError;
 use crate::phase::Phase;
 use crate::temperature::Temperature;
 
@@ -95,7 +95,7 @@ impl DirectEnac {
         agent: &mut LinearAgent,
         env: &mut dyn Env,
         rng: &mut Rng,
-    ) -> Result<(Played, Phase), EpisodeError> {
+    ) -> Result<(EpisodeStats, Phase), EpisodeError> {
         let played = self.enac.rollout(agent, env, rng)?;
         self.just_updated = false;
         Ok((played, Phase::Enac))
@@ -106,7 +106,7 @@ impl DirectEnac {
         if !self.enac.is_full() {
             return Ok(());
         }
-        let w = self.enac.natural_gradient().map_err(|e| EpisodeError::update("eNAC update")(Box::new(e)))?;
+        let w = self.enac.natural_gradient().map_err(|e| EpisodeError::update("eNAC update", e))?;
         let n_omega = agent.omega().omega().len();
         self.joint[..n_omega].copy_from_slice(agent.omega().omega());
         self.joint[n_omega..].copy_from_slice(agent.policy().theta());

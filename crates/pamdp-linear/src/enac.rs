@@ -13,11 +13,11 @@
 //! `docs/algorithms.md`.
 
 use pamdp_core::seed::Rng;
-use pamdp_core::{Env, ParamError};
+use pamdp_core::{Env, EpisodeStats, ParamAction, ParamError, rollout};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
-use crate::episode::{EpisodeError, Played};
+use crate::episode::EpisodeError;
 pub use crate::lstsq::NUMPY_RCOND;
 use crate::lstsq::{LstsqError, MinNormSolution, check_len, check_rcond, min_norm_lstsq_svd};
 use crate::temperature::Temperature;
@@ -217,15 +217,9 @@ pub enum EnacError {
         /// The first offending entry.
         index: usize,
     },
-    /// The regression failed.
+    /// The regression failed (a non-finite solution included).
     #[error(transparent)]
     Solve(#[from] LstsqError),
-    /// The natural gradient has a NaN or infinite entry.
-    #[error("entry {index} of the natural gradient is not finite")]
-    NonFiniteNaturalGradient {
-        /// The first offending entry.
-        index: usize,
-    },
 }
 
 /// Which log-gradient a rollout sums (§5, §7).
@@ -250,6 +244,7 @@ pub struct EnacUpdate {
     g: Vec<f64>,
     s0: Vec<f64>,
     w: Vec<f64>,
+    action: ParamAction,
 }
 
 /// The rows of a batch collected so far and the temperature of the next rollout: what an update
@@ -285,6 +280,7 @@ impl EnacUpdate {
             g: vec![0.0; n],
             s0: vec![0.0; agent.observation().len()],
             w: vec![0.0; n],
+            action: ParamAction { index: 0, params: Vec::with_capacity(agent.max_param_dim()) },
         }
     }
 
@@ -295,31 +291,28 @@ impl EnacUpdate {
         agent: &mut LinearAgent,
         env: &mut dyn Env,
         rng: &mut Rng,
-    ) -> Result<Played, EpisodeError> {
-        let joint = self.gradient == Gradient::Joint;
-        self.g.fill(0.0);
-        agent.observe(env.reset(None));
-        self.s0.copy_from_slice(agent.observation());
-        let (mut ret, mut decisions, mut frames) = (0.0, 0u32, 0u64);
-        loop {
-            let a = agent.choose(self.tau, rng);
-            agent.sample_params(a, rng);
-            agent.add_grad_log(self.tau, joint, &mut self.g);
-            let step = env.step(agent.action())?;
-            ret += step.reward;
-            decisions += 1;
-            frames += u64::from(step.frames);
-            if step.done() {
-                break;
+    ) -> Result<EpisodeStats, EpisodeError> {
+        let (joint, tau) = (self.gradient == Gradient::Joint, self.tau);
+        let Self { g, s0, action, .. } = self;
+        g.fill(0.0);
+        let mut start = true;
+        let stats = rollout(env, None, action, |obs, action| {
+            agent.observe(obs);
+            if start {
+                s0.copy_from_slice(agent.observation());
+                start = false;
             }
-            agent.observe(step.obs);
-        }
+            let a = agent.choose(tau, rng);
+            let chosen = agent.sample_params(a, rng);
+            action.set(chosen.index, &chosen.params);
+            agent.add_grad_log(tau, joint, g);
+        })?;
         if let Some(index) = self.g.iter().position(|v| !v.is_finite()) {
-            return Err(EpisodeError::update("eNAC rollout")(Box::new(EnacError::NonFiniteLogGradient { index })));
+            return Err(EpisodeError::update("eNAC rollout", EnacError::NonFiniteLogGradient { index }));
         }
-        self.batch.push(&self.g, &self.s0, ret);
+        self.batch.push(&self.g, &self.s0, stats.ret);
         self.tau *= self.temperature.cooling;
-        Ok(Played { ret, decisions, frames, success: env.outcome().is_some_and(|o| o.success) })
+        Ok(stats)
     }
 
     /// Whether the batch holds its `rollouts` rows, so the update can be computed.
@@ -327,24 +320,11 @@ impl EnacUpdate {
         self.batch.is_full()
     }
 
-    /// The rows collected so far.
-    pub fn len(&self) -> usize {
-        self.batch.len()
-    }
-
-    /// Whether no row has been collected.
-    pub fn is_empty(&self) -> bool {
-        self.batch.is_empty()
-    }
-
     /// The natural gradient `w` of the full batch (the batch is kept until
     /// [`EnacUpdate::start_batch`]).
     pub fn natural_gradient(&mut self) -> Result<&[f64], EnacError> {
         self.batch.natural_gradient(self.params.rcond, &mut self.w)?;
-        match self.w.iter().position(|v| !v.is_finite()) {
-            Some(index) => Err(EnacError::NonFiniteNaturalGradient { index }),
-            None => Ok(&self.w),
-        }
+        Ok(&self.w)
     }
 
     /// Forgets the rows and resets the temperature: the next rollout starts a new batch.

@@ -1,19 +1,6 @@
-//! What one training episode gives back, and how it can fail.
+//! How a training episode (or the update that follows it) can fail.
 
 use pamdp_core::{EnvError, LearnError};
-
-/// A training episode as it was played.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Played {
-    /// The undiscounted return.
-    pub ret: f64,
-    /// The number of decisions.
-    pub decisions: u32,
-    /// The number of simulator frames.
-    pub frames: u64,
-    /// Whether it ended in the task's success.
-    pub success: bool,
-}
 
 /// Why an episode (or the update that follows it) failed.
 #[derive(Debug)]
@@ -30,9 +17,9 @@ pub(crate) enum EpisodeError {
 }
 
 impl EpisodeError {
-    /// A failed update named `what`.
-    pub(crate) fn update(what: &'static str) -> impl FnOnce(Box<dyn std::error::Error + Send + Sync>) -> Self {
-        move |cause| EpisodeError::Update { what, cause }
+    /// The update named `what` failed the check `cause`.
+    pub(crate) fn update(what: &'static str, cause: impl std::error::Error + Send + Sync + 'static) -> Self {
+        EpisodeError::Update { what, cause: Box::new(cause) }
     }
 
     /// The learner's error for training episode `episode`.

@@ -2,12 +2,12 @@
 //! budget (`docs/algorithms.md` §8; bare § in this file are sections of that document).
 
 use pamdp_core::seed::Rng;
-use pamdp_core::{Env, ParamError};
+use pamdp_core::{Env, EpisodeStats, ParamError};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
 use crate::budget::{BudgetRule, Position};
-use crate::episode::{EpisodeError, Played};
+use crate::episode::EpisodeError;
 use crate::phase::Phase;
 use crate::q_learn::{QLearn, QLearnState};
 use crate::sarsa_lambda::SarsaParams;
@@ -77,7 +77,7 @@ impl FixedSarsa {
         agent: &mut LinearAgent,
         env: &mut dyn Env,
         rng: &mut Rng,
-    ) -> Result<(Played, Phase), EpisodeError> {
+    ) -> Result<(EpisodeStats, Phase), EpisodeError> {
         Ok((self.q_learn.episode(agent, self.tau, env, rng)?, Phase::FixedSarsa))
     }
 
@@ -102,10 +102,7 @@ impl FixedSarsa {
         if !(state.tau.is_finite() && state.tau >= 0.0) {
             return Err(ParamError::new("tau", format!("must be finite and ≥ 0, got {}", state.tau)));
         }
-        if !(state.q_learn.alpha.is_finite() && state.q_learn.alpha > 0.0) {
-            return Err(ParamError::new("alpha", format!("must be finite and > 0, got {}", state.q_learn.alpha)));
-        }
-        self.q_learn.restore(state.q_learn);
+        self.q_learn.restore(state.q_learn)?;
         self.tau = state.tau;
         Ok(())
     }

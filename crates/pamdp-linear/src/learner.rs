@@ -6,13 +6,13 @@
 use std::ops::ControlFlow;
 
 use pamdp_core::seed::{Rng, rng_from_seed};
-use pamdp_core::{Env, EpisodeRecord, LearnError, Learner, ParamError, Policy, TrainStop, Weights};
+use pamdp_core::{Env, EpisodeRecord, EpisodeStats, LearnError, Learner, ParamError, Policy, TrainStop, Weights};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
 use crate::budget::{BudgetRule, Decision, Position};
 use crate::direct_enac::{DirectEnac, DirectEnacState};
-use crate::episode::{EpisodeError, Played};
+use crate::episode::EpisodeError;
 use crate::fixed_sarsa::{FixedSarsa, FixedSarsaState};
 use crate::phase::Phase;
 use crate::presets::{Algorithm, Preset};
@@ -169,7 +169,7 @@ impl LinearLearner {
         }
     }
 
-    fn play(&mut self, env: &mut dyn Env) -> Result<(Played, Phase), EpisodeError> {
+    fn play(&mut self, env: &mut dyn Env) -> Result<(EpisodeStats, Phase), EpisodeError> {
         let Self { agent, schedule, rng, .. } = self;
         match schedule {
             Schedule::QPamdp(s) => s.play(agent, env, rng),
@@ -220,14 +220,6 @@ impl Learner for LinearLearner {
         self.episodes
     }
 
-    fn min_budget(&self) -> u64 {
-        self.preset.algorithm.min_episodes()
-    }
-
-    fn phases(&self) -> &'static [&'static str] {
-        &Phase::LABELS
-    }
-
     /// Before every episode the budget rule decides ([`BudgetRule`]); the sink sees each
     /// episode's record with the policy as the episode left it, before the eNAC update that the
     /// episode's batch may complete (which is applied whatever the sink answers).
@@ -251,7 +243,7 @@ impl Learner for LinearLearner {
                 episode,
                 phase: phase.as_str(),
                 ret: played.ret,
-                success: played.success,
+                success: played.outcome.is_some_and(|o| o.success),
                 decisions: played.decisions,
                 frames: played.frames,
             };

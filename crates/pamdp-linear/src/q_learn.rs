@@ -3,11 +3,11 @@
 //! update, also in a terminal s'.
 
 use pamdp_core::seed::Rng;
-use pamdp_core::{Env, Policy};
+use pamdp_core::{Env, EpisodeStats, ParamError, Policy};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::{LinearAgent, SarsaStep};
-use crate::episode::{EpisodeError, Played};
+use crate::episode::EpisodeError;
 use crate::sarsa_lambda::{SarsaLambda, SarsaParams};
 
 /// Sarsa(λ) with its count of learning episodes (the `t` of a decaying step size).
@@ -41,32 +41,32 @@ impl QLearn {
         tau: f64,
         env: &mut dyn Env,
         rng: &mut Rng,
-    ) -> Result<Played, EpisodeError> {
+    ) -> Result<EpisodeStats, EpisodeError> {
         self.sarsa.begin_episode(self.episodes);
         agent.observe(env.reset(None));
         let mut action = agent.choose(tau, rng);
-        let (mut ret, mut decisions, mut frames) = (0.0, 0u32, 0u64);
+        let mut stats = EpisodeStats { ret: 0.0, decisions: 0, frames: 0, truncated: false, outcome: None };
         loop {
             agent.sample_params(action, rng);
             let step = env.step(agent.action())?;
             let (reward, terminated, truncated, k) = (step.reward, step.terminated, step.truncated, step.frames);
-            ret += reward;
-            decisions += 1;
-            frames += u64::from(k);
+            stats.ret += reward;
+            stats.decisions += 1;
+            stats.frames += u64::from(k);
             agent.observe_next(step.obs);
             let action_next = agent.choose(tau, rng);
             let sarsa_step = SarsaStep { action, reward, action_next, terminated, truncated, frames: k };
-            agent
-                .sarsa_update(&mut self.sarsa, sarsa_step)
-                .map_err(|e| EpisodeError::update("Sarsa(λ) update")(Box::new(e)))?;
+            agent.sarsa_update(&mut self.sarsa, sarsa_step).map_err(|e| EpisodeError::update("Sarsa(λ) update", e))?;
             if terminated || truncated {
+                stats.truncated = truncated && !terminated;
                 break;
             }
             agent.advance();
             action = action_next;
         }
         self.episodes += 1;
-        Ok(Played { ret, decisions, frames, success: env.outcome().is_some_and(|o| o.success) })
+        stats.outcome = env.outcome();
+        Ok(stats)
     }
 
     /// Sets the episode count back to 0 (a new run's step-size schedule); α stays.
@@ -79,9 +79,13 @@ impl QLearn {
         QLearnState { alpha: self.sarsa.alpha(), episodes: self.episodes }
     }
 
-    /// Continues from `state`.
-    pub(crate) fn restore(&mut self, state: QLearnState) {
+    /// Continues from `state`; fails, naming the field, if α is not finite and positive.
+    pub(crate) fn restore(&mut self, state: QLearnState) -> Result<(), ParamError> {
+        if !(state.alpha.is_finite() && state.alpha > 0.0) {
+            return Err(ParamError::new("alpha", format!("must be finite and > 0, got {}", state.alpha)));
+        }
         self.sarsa.set_alpha(state.alpha);
         self.episodes = state.episodes;
+        Ok(())
     }
 }

@@ -13,13 +13,13 @@
 //! ([`crate::budget`]).
 
 use pamdp_core::seed::Rng;
-use pamdp_core::{Env, ParamError};
+use pamdp_core::{Env, EpisodeStats, ParamError};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::LinearAgent;
 use crate::budget::{BudgetRule, Position};
 use crate::enac::{BaselineFeatures, EnacBatchState, EnacParams, EnacUpdate, Gradient, apply_step};
-use crate::episode::{EpisodeError, Played};
+use crate::episode::EpisodeError;
 use crate::phase::Phase;
 use crate::q_learn::{QLearn, QLearnState};
 use crate::sarsa_lambda::SarsaParams;
@@ -163,11 +163,6 @@ impl QPamdp {
         &self.params
     }
 
-    /// Where the schedule stands.
-    pub fn stage(&self) -> Stage {
-        self.stage
-    }
-
     /// The budget rule of the run.
     pub(crate) fn budget_rule(&self) -> BudgetRule {
         self.params.budget_rule
@@ -188,7 +183,7 @@ impl QPamdp {
         agent: &mut LinearAgent,
         env: &mut dyn Env,
         rng: &mut Rng,
-    ) -> Result<(Played, Phase), EpisodeError> {
+    ) -> Result<(EpisodeStats, Phase), EpisodeError> {
         let played = match self.stage {
             Stage::Init { .. } => (self.q_learn.episode(agent, self.sarsa_tau, env, rng)?, Phase::Init),
             Stage::Relearn { .. } => (self.q_learn.episode(agent, self.sarsa_tau, env, rng)?, Phase::Relearn),
@@ -213,8 +208,7 @@ impl QPamdp {
             }
             Stage::Enac { updates } => {
                 if self.enac.is_full() {
-                    let w =
-                        self.enac.natural_gradient().map_err(|e| EpisodeError::update("eNAC update")(Box::new(e)))?;
+                    let w = self.enac.natural_gradient().map_err(|e| EpisodeError::update("eNAC update", e))?;
                     apply_step(agent.policy_mut().theta_mut(), w, &self.params.enac);
                     self.enac.start_batch();
                     self.just_updated = true;
@@ -290,11 +284,8 @@ impl QPamdp {
         if !(state.sarsa_tau.is_finite() && state.sarsa_tau >= 0.0) {
             return Err(ParamError::new("sarsa_tau", format!("must be finite and ≥ 0, got {}", state.sarsa_tau)));
         }
-        if !(state.q_learn.alpha.is_finite() && state.q_learn.alpha > 0.0) {
-            return Err(ParamError::new("alpha", format!("must be finite and > 0, got {}", state.q_learn.alpha)));
-        }
         self.enac.restore(&state.batch).map_err(|e| e.within("batch"))?;
-        self.q_learn.restore(state.q_learn);
+        self.q_learn.restore(state.q_learn)?;
         self.stage = state.stage;
         self.sarsa_tau = state.sarsa_tau;
         self.just_updated = state.just_updated;

@@ -114,7 +114,7 @@ fn a_budget_that_ends_before_the_first_update_is_reported_and_training_stops_the
     let mut env = p.env.live(0);
     // MPDQN's loop: budget + 1 Sarsa episodes, then one eNAC update of 50 rollouts.
     assert_eq!(common::train(&mut learner, env.as_mut(), 10, None).len(), 61);
-    assert_eq!(learner.min_budget(), 4050);
+    assert_eq!(p.algorithm.min_episodes(), 4050);
     let exact = preset("goal-qpamdp1-orig");
     let mut learner = LinearLearner::new(exact.clone(), 0).unwrap();
     assert_eq!(

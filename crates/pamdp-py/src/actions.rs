@@ -11,7 +11,7 @@ use numpy::ndarray::{Array2, ArrayView1};
 use numpy::{AllowTypeChange, PyArrayDescrMethods, PyArrayLikeDyn, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyList, PyTuple};
+use pyo3::types::{PyBool, PyInt, PyList, PyTuple};
 
 use pamdp_core::{ParamAction, ParamActionSpace, unknown_action};
 
@@ -31,12 +31,40 @@ pub fn shape_text(shape: &[usize]) -> String {
     }
 }
 
-/// The items of a Python tuple or list, if `value` is one.
-fn sequence<'py>(value: &Bound<'py, PyAny>) -> Option<Vec<Bound<'py, PyAny>>> {
-    if let Ok(tuple) = value.cast::<PyTuple>() {
-        return Some(tuple.iter().collect());
+/// A Python tuple or list, read in place (no copy of its items).
+enum Sequence<'py> {
+    Tuple(Bound<'py, PyTuple>),
+    List(Bound<'py, PyList>),
+}
+
+impl<'py> Sequence<'py> {
+    /// `value` as a sequence, if it is a tuple or a list.
+    fn of(value: &Bound<'py, PyAny>) -> Option<Self> {
+        if let Ok(tuple) = value.cast::<PyTuple>() {
+            return Some(Self::Tuple(tuple.clone()));
+        }
+        value.cast::<PyList>().ok().map(|list| Self::List(list.clone()))
     }
-    value.cast::<PyList>().ok().map(|list| list.iter().collect())
+
+    /// `value` as a sequence of `len` items.
+    fn of_len(value: &Bound<'py, PyAny>, len: usize) -> Option<Self> {
+        Self::of(value).filter(|items| items.len() == len)
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Self::Tuple(t) => t.len(),
+            Self::List(l) => l.len(),
+        }
+    }
+
+    /// Item `i` (`i < len()`).
+    fn get(&self, i: usize) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Self::Tuple(t) => t.get_item(i),
+            Self::List(l) => l.get_item(i),
+        }
+    }
 }
 
 /// numpy's `ndim` of `value` without calling into numpy: an array's; for a tuple or list, one
@@ -44,12 +72,15 @@ fn sequence<'py>(value: &Bound<'py, PyAny>) -> Option<Vec<Bound<'py, PyAny>>> {
 fn ndim(value: &Bound<'_, PyAny>) -> usize {
     match value.cast::<PyUntypedArray>() {
         Ok(array) => array.ndim(),
-        Err(_) => sequence(value).map_or(0, |items| 1 + items.first().map_or(0, ndim)),
+        Err(_) => Sequence::of(value).map_or(0, |items| 1 + items.get(0).map_or(0, |first| ndim(&first))),
     }
 }
 
 /// An integer action index (a Python or numpy integer, or a 0-d integer array; not a bool).
 fn index(value: &Bound<'_, PyAny>, what: &str) -> PyResult<i64> {
+    if value.is_exact_instance_of::<PyInt>() {
+        return value.extract();
+    }
     let is_bool =
         value.is_instance_of::<PyBool>() || value.get_type().name().is_ok_and(|n| n == "bool" || n == "bool_");
     match value.extract::<i64>() {
@@ -58,15 +89,35 @@ fn index(value: &Bound<'_, PyAny>, what: &str) -> PyResult<i64> {
     }
 }
 
+/// `err` with `environment {copy}: ` before its message (same exception type).
+fn in_copy(py: Python<'_>, copy: usize, err: PyErr) -> PyErr {
+    PyErr::from_type(err.get_type(py), format!("environment {copy}: {}", err.value(py)))
+}
+
+/// The action indices of a vector environment: an integer array, or a sequence of integers.
+fn indices(value: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
+    if let Ok(array) = value.cast::<PyUntypedArray>() {
+        let kind = array.dtype().kind();
+        if kind != b'i' && kind != b'u' {
+            return Err(PyTypeError::new_err(format!(
+                "the action indices must be integers, got an array of dtype {}",
+                array.dtype()
+            )));
+        }
+        let array: PyArrayLikeDyn<'_, i64, AllowTypeChange> = value.extract()?;
+        return Ok(array.as_array().iter().copied().collect());
+    }
+    let items = Sequence::of(value)
+        .ok_or_else(|| PyTypeError::new_err(format!("the action indices must be integers, got {}", describe(value))))?;
+    (0..items.len()).map(|i| index(&items.get(i)?, "the action index").map_err(|e| in_copy(value.py(), i, e))).collect()
+}
+
 /// `index` as one of `count` actions, or the core's message for an unknown index.
-fn checked(index: i64, count: usize, copy: Option<usize>) -> PyResult<usize> {
-    usize::try_from(index).ok().filter(|&a| a < count).ok_or_else(|| {
-        let message = unknown_action(&index, count);
-        PyValueError::new_err(match copy {
-            Some(copy) => format!("environment {copy}: {message}"),
-            None => message,
-        })
-    })
+fn checked(index: i64, count: usize) -> PyResult<usize> {
+    usize::try_from(index)
+        .ok()
+        .filter(|&a| a < count)
+        .ok_or_else(|| PyValueError::new_err(unknown_action(&index, count)))
 }
 
 /// A float64 vector of length `dim` (the parameters of action `a`) from any array-like.
@@ -89,15 +140,17 @@ fn vector(value: &Bound<'_, PyAny>, a: usize, dim: usize, out: &mut Vec<f64>) ->
 /// Reads the pair `(index, params)` for an environment with the action space `space` into
 /// `action` (its buffer reused). Whether the values are finite is the environment's to check.
 pub fn read_action(value: &Bound<'_, PyAny>, space: &ParamActionSpace, action: &mut ParamAction) -> PyResult<()> {
-    let pair = sequence(value).filter(|items| items.len() == 2).ok_or_else(|| {
+    let pair = Sequence::of_len(value, 2).ok_or_else(|| {
         PyTypeError::new_err(format!("an action is a pair (index, parameters), got {}", describe(value)))
     })?;
-    let a = checked(index(&pair[0], "the action index")?, space.num_actions(), None)?;
-    let per_action =
-        sequence(&pair[1]).filter(|items| items.len() == space.num_actions() && items.iter().all(|p| ndim(p) >= 1));
-    let params = per_action.as_ref().map_or(&pair[1], |items| &items[a]);
+    let a = checked(index(&pair.get(0)?, "the action index")?, space.num_actions())?;
+    let params = pair.get(1)?;
+    let params = match Sequence::of_len(&params, space.num_actions()) {
+        Some(per_action) if all_items(&per_action, |p| ndim(p) >= 1)? => per_action.get(a)?,
+        _ => params,
+    };
     action.index = a;
-    vector(params, a, space.actions()[a].params.dim(), &mut action.params)
+    vector(&params, a, space.actions()[a].params.dim(), &mut action.params)
 }
 
 /// A vector environment's actions, read: one index per copy and the parameter arrays.
@@ -108,44 +161,52 @@ pub struct BatchActions {
     pub params: Vec<Array2<f64>>,
 }
 
+/// Whether every item of `items` has the property `test`.
+fn all_items(items: &Sequence<'_>, test: impl Fn(&Bound<'_, PyAny>) -> bool) -> PyResult<bool> {
+    for i in 0..items.len() {
+        if !test(&items.get(i)?) {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
 /// Whether `value` is the batched `OneOf` layout: `n` pairs `(index, params)`.
-fn is_pair_sequence(value: &Bound<'_, PyAny>, n: usize) -> bool {
-    let Some(items) = sequence(value).filter(|items| items.len() == n) else { return false };
-    let Some(first) = items.first().and_then(sequence) else { return false };
-    first.len() == 2 && ndim(&first[0]) == 0 && ndim(&first[1]) == 1
+fn is_pair_sequence(value: &Bound<'_, PyAny>, n: usize) -> PyResult<bool> {
+    let Some(items) = Sequence::of_len(value, n) else { return Ok(false) };
+    if n == 0 {
+        return Ok(false);
+    }
+    let Some(first) = Sequence::of_len(&items.get(0)?, 2) else { return Ok(false) };
+    Ok(ndim(&first.get(0)?) == 0 && ndim(&first.get(1)?) == 1)
 }
 
 /// Reads the actions of `n` copies of an environment with the action space `space`.
 pub fn read_batch(value: &Bound<'_, PyAny>, n: usize, space: &ParamActionSpace) -> PyResult<BatchActions> {
-    if is_pair_sequence(value, n) {
+    if is_pair_sequence(value, n)? {
         return read_pairs(value, n, space);
     }
-    let pair = sequence(value).filter(|items| items.len() == 2).ok_or_else(|| {
+    let pair = Sequence::of_len(value, 2).ok_or_else(|| {
         PyTypeError::new_err(format!(
             "actions must be (indices, params) or {n} (index, params) pairs, got {}",
             describe(value)
         ))
     })?;
-    let indices: PyArrayLikeDyn<'_, f64, AllowTypeChange> = pair[0].extract()?;
-    let kind = pair[0].cast::<PyUntypedArray>().map(|a| a.dtype().kind()).ok();
-    let all_integral = indices.as_array().iter().all(|v| v.fract() == 0.0);
-    if kind.is_some_and(|k| k != b'i' && k != b'u') || !all_integral {
-        return Err(PyTypeError::new_err("the action indices must be integers"));
-    }
-    let indices: Vec<i64> = indices.as_array().iter().map(|&v| v as i64).collect();
-    let per_action =
-        sequence(&pair[1]).filter(|items| items.len() == space.num_actions() && items.iter().all(|p| ndim(p) == 2));
+    let indices = indices(&pair.get(0)?)?;
+    let params = pair.get(1)?;
+    let per_action = match Sequence::of_len(&params, space.num_actions()) {
+        Some(items) if all_items(&items, |p| ndim(p) == 2)? => Some(items),
+        _ => None,
+    };
     let params = match per_action {
-        Some(items) => items
-            .iter()
-            .enumerate()
-            .map(|(a, item)| {
-                matrix(item, &|shape| {
+        Some(items) => (0..items.len())
+            .map(|a| {
+                matrix(&items.get(a)?, &|shape| {
                     format!("the parameters of action {a} must be 2-D, got shape {}", shape_text(shape))
                 })
             })
             .collect::<PyResult<_>>()?,
-        None => vec![matrix(&pair[1], &|shape| {
+        None => vec![matrix(&params, &|shape| {
             format!(
                 "the parameters must be one ({n}, d_a) array per action or one ({n}, {}) array, got an array of shape {}",
                 space.max_param_dim(),
@@ -170,19 +231,22 @@ fn read_pairs(value: &Bound<'_, PyAny>, n: usize, space: &ParamActionSpace) -> P
     let mut indices = vec![0i64; n];
     let mut params = Array2::zeros((n, space.max_param_dim()));
     let mut buffer = Vec::new();
-    for (i, pair) in sequence(value).unwrap_or_default().iter().enumerate() {
-        let pair = sequence(pair).filter(|p| p.len() == 2).ok_or_else(|| {
+    let py = value.py();
+    let pairs = Sequence::of_len(value, n).ok_or_else(|| PyTypeError::new_err(format!("expected {n} action pairs")))?;
+    for (i, slot) in indices.iter_mut().enumerate() {
+        let item = pairs.get(i)?;
+        let pair = Sequence::of_len(&item, 2).ok_or_else(|| {
             PyTypeError::new_err(format!(
                 "environment {i}: an action is a pair (index, parameters), got {}",
-                describe(pair)
+                describe(&item)
             ))
         })?;
-        let raw = index(&pair[0], &format!("environment {i}: the action index"))?;
-        indices[i] = raw;
-        let Ok(a) = checked(raw, space.num_actions(), Some(i)) else { continue };
-        vector(&pair[1], a, space.actions()[a].params.dim(), &mut buffer).map_err(|e| {
-            PyErr::from_type(e.get_type(value.py()), format!("environment {i}: {}", e.value(value.py())))
-        })?;
+        let raw = index(&pair.get(0)?, "the action index").map_err(|e| in_copy(py, i, e))?;
+        *slot = raw;
+        let Some(a) = usize::try_from(raw).ok().filter(|&a| a < space.num_actions()) else {
+            continue; // the environment reports the unknown index, naming the copy
+        };
+        vector(&pair.get(1)?, a, space.actions()[a].params.dim(), &mut buffer).map_err(|e| in_copy(py, i, e))?;
         params.row_mut(i).iter_mut().zip(ArrayView1::from(&buffer)).for_each(|(p, v)| *p = *v);
     }
     Ok(BatchActions { indices, params: vec![params] })

@@ -66,12 +66,14 @@ pub fn presets(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
 #[pyclass(module = "pamdp._core")]
 pub struct CoreAgent {
     session: Session,
+    /// The last observation `predict` read, as float64 (reused).
+    obs: Vec<f64>,
     action: ParamAction,
 }
 
 impl CoreAgent {
     fn of(session: Session) -> Self {
-        Self { session, action: ParamAction::default() }
+        Self { session, obs: Vec::new(), action: ParamAction::default() }
     }
 }
 
@@ -120,7 +122,7 @@ impl CoreAgent {
         if reset {
             self.session.restart();
         }
-        if let Err(short) = self.session.preset().check_budget(self.session.budget().saturating_add(episodes)) {
+        if let Err(short) = self.session.check_more_episodes(episodes) {
             let message = format!("{}; learn(…, reset_num_timesteps=False) continues the run", short.message);
             PyErr::warn(py, &py.get_type::<PyUserWarning>(), &std::ffi::CString::new(message)?, 1)?;
         }
@@ -153,8 +155,9 @@ impl CoreAgent {
         let view = obs.as_array();
         match view.ndim() {
             1 => {
-                let values: Vec<f64> = view.iter().copied().collect();
-                self.session.act(&values, deterministic, &mut self.action).map_err(value_error)?;
+                self.obs.clear();
+                self.obs.extend(view.iter().copied());
+                self.session.act(&self.obs, deterministic, &mut self.action).map_err(value_error)?;
                 let params = PyArray1::from_slice(py, &self.action.params);
                 Ok((self.action.index.into_pyobject(py)?.into_any(), params.into_any()))
             }

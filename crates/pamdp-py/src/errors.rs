@@ -80,7 +80,7 @@ pub fn render_error(err: RenderError) -> PyErr {
 /// their `filename`; a file that is not a usable agent file is an [`AgentFileError`].
 pub fn agent_file_error(err: FileError) -> PyErr {
     match err {
-        FileError::Io { path, cause } => os_error(&path, &cause),
+        FileError::Io(io) => os_error(&io.path, &io.cause),
         other => AgentFileError::new_err(chain(&other)),
     }
 }

@@ -9,8 +9,6 @@ import pytest
 
 import pamdp
 
-ACTION_FORMATS = ("tuple", "oneof")
-
 
 @pytest.fixture(params=pamdp.ENV_IDS)
 def env_id(request):

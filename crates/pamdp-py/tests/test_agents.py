@@ -283,7 +283,7 @@ def test_a_callback_cannot_use_the_agent_while_it_trains():
 
 
 def test_ctrl_c_interrupts_training_without_a_callback(sigint_after):
-    budget = 100_000_000  # many minutes uninterrupted: stopping short of it shows the signal was seen in training
+    budget = 2_000_000  # ~25 s uninterrupted: stopping short of it shows the signal was seen in training
     agent = pamdp.FixedSarsa("pamdp/Platform-orig-v0")
     sigint_after(0.2)
     with pytest.raises(KeyboardInterrupt):

@@ -5,10 +5,11 @@ import warnings
 import gymnasium as gym
 import numpy as np
 import pytest
-from conftest import ACTION_FORMATS, make
+from conftest import make
 from gymnasium.utils.env_checker import check_env
 
 import pamdp
+from pamdp.envs import ACTION_FORMATS
 
 
 @pytest.mark.parametrize("action_format", ACTION_FORMATS)

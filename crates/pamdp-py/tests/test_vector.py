@@ -5,10 +5,10 @@ import re
 import gymnasium as gym
 import numpy as np
 import pytest
-from conftest import ACTION_FORMATS
 from gymnasium.vector import AutoresetMode
 
 import pamdp
+from pamdp.envs import ACTION_FORMATS
 
 STEPS = 400
 """Steps per comparison: several episodes per copy, so autoresets are covered."""
@@ -170,6 +170,9 @@ def test_spaces_outcomes_and_rendering():
         ((np.array([0, 0]), np.zeros((3, 1))), ValueError, "shape (2, 1)"),
         ((np.array([0]), np.zeros((2, 1))), ValueError, "1 action indices for 2 environments"),
         ((np.array([0.5, 1.0]), np.zeros((2, 1))), TypeError, "must be integers"),
+        (([0, True], np.zeros((2, 1))), TypeError, "environment 1: the action index must be an integer, got bool"),
+        (([0.0, 1.0], np.zeros((2, 1))), TypeError, "environment 0: the action index must be an integer, got float"),
+        ((np.array([True, False]), np.zeros((2, 1))), TypeError, "must be integers, got an array of dtype bool"),
         ((np.array([0, 0]), "fast"), ValueError, "could not convert"),
         ("run", TypeError, "actions must be"),
         ((np.array([0, 0]), [1.0, 2.0]), ValueError, "one (2, d_a) array per action or one (2, 1) array"),

@@ -10,7 +10,6 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use pamdp_agents::records::{EpisodeRow, Metric, write_episodes};
 use pamdp_agents::{AgentPreset, Session};
-use pamdp_core::EpisodeRecord;
 use pamdp_domains::Domain;
 use serde_json::json;
 
@@ -58,28 +57,26 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let domain = session.env_spec().domain;
     let what = if args.resume.is_some() { "resuming" } else { "training" };
     eprintln!("{what} `{}` for {episodes} episodes, seed {}", session.preset().name(), session.seed());
-    if let Err(short) = session.preset().check_budget(session.budget().saturating_add(episodes)) {
+    if let Err(short) = session.check_more_episodes(episodes) {
         eprintln!("warning: {}; the run can go on with --save and --resume", short.message);
     }
-    let mut records: Vec<EpisodeRecord> = Vec::with_capacity(usize::try_from(episodes).unwrap_or(0).min(1 << 20) + 64);
+    let metric = Metric::for_domain(domain);
+    let mut rows: Vec<EpisodeRow> = Vec::with_capacity(usize::try_from(episodes).unwrap_or(0).min(1 << 20) + 64);
     let start = Instant::now();
     session.train(episodes, &mut |record, _| {
-        records.push(*record);
+        rows.push(EpisodeRow::from_record(record, metric));
         ControlFlow::Continue(())
     })?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
-        let metric = Metric::for_domain(domain);
-        let rows: Vec<EpisodeRow> = records.iter().map(|r| EpisodeRow::from_record(r, metric)).collect();
         write_episodes(path, &rows)?;
     }
     if let Some(path) = &args.save {
         session.save(path)?;
     }
-    let ran = records.len() as u64;
-    let metric = |r: &EpisodeRecord| if domain == Domain::Goal { f64::from(u8::from(r.success)) } else { r.ret };
-    let n = records.len().max(1) as f64;
-    let last = &records[records.len().saturating_sub(1000)..];
+    let ran = rows.len() as u64;
+    let n = rows.len().max(1) as f64;
+    let last = &rows[rows.len().saturating_sub(1000)..];
     let mut summary = json!({
         "preset": session.preset().name(),
         "seed": session.seed(),
@@ -88,9 +85,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         "run_episodes": session.episodes(),
         "seconds": seconds,
         "episodes_per_second": ran as f64 / seconds,
-        "mean_return": records.iter().map(|r| r.ret).sum::<f64>() / n,
-        "cumulative_mean": records.iter().map(metric).sum::<f64>() / n,
-        "success_rate_last_1000": last.iter().map(metric).sum::<f64>() / last.len().max(1) as f64,
+        "mean_return": rows.iter().map(|r| r.ret).sum::<f64>() / n,
+        "cumulative_mean": rows.iter().map(|r| r.metric(metric)).sum::<f64>() / n,
+        "success_rate_last_1000": last.iter().map(|r| r.metric(metric)).sum::<f64>() / last.len().max(1) as f64,
     });
     if let Some(eval_episodes) = args.eval_episodes {
         let eval = session.evaluate(eval_episodes)?;

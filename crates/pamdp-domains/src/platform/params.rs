@@ -20,7 +20,7 @@ pub struct PlatformParams {
 
 impl Default for PlatformParams {
     fn default() -> Self {
-        Self { variant: Variant::GymPort, max_steps: Some(200) }
+        Self { variant: Variant::GymPort, max_steps: Some(crate::PLATFORM_MAX_STEPS) }
     }
 }
 

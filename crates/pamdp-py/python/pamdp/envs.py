@@ -25,7 +25,7 @@ Gymnasium's vector environments can stack them) and, once the episode ends, ``ou
 
 from __future__ import annotations
 
-from typing import Any, Literal, SupportsFloat
+from typing import Any, Literal, SupportsFloat, get_args
 
 import gymnasium as gym
 import numpy as np
@@ -33,9 +33,6 @@ from gymnasium import spaces
 
 from pamdp import _core
 from pamdp.seeds import check_seed, draw_seed
-
-ACTION_FORMATS = ("tuple", "oneof")
-"""The accepted values of ``action_format``."""
 
 DomainName = Literal["goal", "platform"]
 """A domain: Robot Soccer Goal or Platform."""
@@ -45,6 +42,9 @@ VariantName = Literal["gym-port", "original"]
 
 ActionFormat = Literal["tuple", "oneof"]
 """An action format: Gymnasium's ``Tuple`` space (as gym-goal and gym-platform) or ``OneOf``."""
+
+ACTION_FORMATS: tuple[ActionFormat, ...] = get_args(ActionFormat)
+"""The accepted values of ``action_format``."""
 
 ENV_VARIANTS: dict[str, tuple[DomainName, VariantName]] = {
     "pamdp/Goal-v0": ("goal", "gym-port"),
