@@ -13,6 +13,8 @@
 //! preset            the complete definition (`pamdp presets NAME` shape)
 //! learner           the family's learner state (linear: omega, theta, episodes, rng, progress)
 //! session           seed, budget, and the training env's, evaluation env's and sampling streams
+//! sidecar           only for learners with bulk state (the deep agents' replay memory): the
+//!                   name, size and FNV-1a 64 checksum of the binary file saved beside this one
 //! ```
 //! Version 1 held `omega` and `theta` instead of `learner` and `session`: such a file loads as
 //! its weights at the start of the preset's schedule.
@@ -80,6 +82,26 @@ pub struct AgentFile {
     pub preset: Value,
     /// The learner.
     pub learner: SavedLearner,
+    /// The learner's bulk state in its family's binary format ([`pamdp_core::Learner::sidecar`]),
+    /// saved beside the agent file.
+    pub sidecar: Option<Vec<u8>>,
+}
+
+/// How an agent file names the binary file beside it, so a stale or foreign one is refused.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SidecarRef {
+    /// The file's name, in the agent file's directory.
+    file: String,
+    /// Its size.
+    bytes: u64,
+    /// Its FNV-1a 64 checksum, in hexadecimal.
+    fnv1a64: String,
+}
+
+/// FNV-1a, 64 bits.
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
 /// Version 2 on disk.
@@ -96,6 +118,8 @@ struct Version2 {
     preset: Value,
     learner: Value,
     session: SessionState,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sidecar: Option<SidecarRef>,
 }
 
 /// Version 1 on disk.
@@ -169,7 +193,48 @@ impl AgentFile {
             trained_episodes,
             preset: preset.definition().clone(),
             learner,
+            sidecar: None,
         }
+    }
+
+    /// The file with the learner's bulk state `sidecar`.
+    pub fn with_sidecar(mut self, sidecar: Option<Vec<u8>>) -> Self {
+        self.sidecar = sidecar;
+        self
+    }
+
+    /// Where the bulk state of the agent file `path` is saved: beside it, extension `replay`.
+    pub fn sidecar_path(path: &Path) -> PathBuf {
+        path.with_extension("replay")
+    }
+
+    /// Writes the bulk state, if any, to [`AgentFile::sidecar_path`] of `path` (atomically).
+    pub fn write_sidecar(&self, path: &Path) -> Result<(), AgentFileError> {
+        match &self.sidecar {
+            Some(bytes) => {
+                write_atomically(&Self::sidecar_path(path), |out| out.write_all(bytes)).map_err(AgentFileError::from)
+            }
+            None => Ok(()),
+        }
+    }
+
+    fn read_sidecar(reference: &SidecarRef, path: &Path) -> Result<Vec<u8>, AgentFileError> {
+        let file = path.parent().unwrap_or(Path::new("")).join(&reference.file);
+        let bytes = std::fs::read(&file).map_err(|cause| FileError::new(&file, cause))?;
+        let checksum = format!("{:016x}", fnv1a64(&bytes));
+        if bytes.len() as u64 != reference.bytes || checksum != reference.fnv1a64 {
+            return Err(AgentFileError::malformed(
+                path,
+                format!(
+                    "{} is not the file saved with this agent ({} bytes, checksum {checksum}; the agent file expects {} bytes, checksum {})",
+                    file.display(),
+                    bytes.len(),
+                    reference.bytes,
+                    reference.fnv1a64
+                ),
+            ));
+        }
+        Ok(bytes)
     }
 
     /// Reads an agent file and checks its format and version (a newer one is refused) and that it
@@ -207,10 +272,12 @@ impl AgentFile {
                     trained_episodes: v1.trained_episodes,
                     preset: v1.preset,
                     learner: SavedLearner::Weights(serde_json::json!({"omega": v1.omega, "theta": v1.theta})),
+                    sidecar: None,
                 })
             }
             Some(2) => {
                 let v2: Version2 = serde_path_to_error::deserialize(value).map_err(field_error)?;
+                let sidecar = v2.sidecar.as_ref().map(|r| Self::read_sidecar(r, path)).transpose()?;
                 Ok(Self {
                     pamdp_version: v2.pamdp_version,
                     family: v2.family,
@@ -219,6 +286,7 @@ impl AgentFile {
                     trained_episodes: v2.trained_episodes,
                     preset: v2.preset,
                     learner: SavedLearner::State { learner: v2.learner, session: v2.session },
+                    sidecar,
                 })
             }
             Some(v) => Err(malformed(format!("`format_version` {v} does not exist (the versions are 1 and 2)"))),
@@ -226,9 +294,11 @@ impl AgentFile {
         }
     }
 
-    /// Writes the file atomically, pretty-printed, in the current format version. A file loaded
-    /// from version 1 (weights only) cannot be written: build a session from it and save that.
+    /// Writes the file atomically, pretty-printed, in the current format version, and its bulk
+    /// state beside it ([`AgentFile::write_sidecar`]) first. A file loaded from version 1 (weights
+    /// only) cannot be written: build a session from it and save that.
     pub fn save(&self, path: &Path) -> Result<(), AgentFileError> {
+        self.write_sidecar(path)?;
         let text =
             serde_json::to_string_pretty(&self.to_json(path)?).map_err(|e| AgentFileError::malformed(path, e))?;
         write_atomically(path, |out| {
@@ -255,6 +325,14 @@ impl AgentFile {
             preset: self.preset.clone(),
             learner: learner.clone(),
             session: session.clone(),
+            sidecar: self.sidecar.as_ref().map(|bytes| SidecarRef {
+                file: Self::sidecar_path(path)
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+                bytes: bytes.len() as u64,
+                fnv1a64: format!("{:016x}", fnv1a64(bytes)),
+            }),
         };
         serde_json::to_value(v2).map_err(|e| AgentFileError::malformed(path, e))
     }

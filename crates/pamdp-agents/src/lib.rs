@@ -13,6 +13,7 @@
 
 pub mod agent_file;
 pub mod csv_table;
+mod deep_family;
 pub mod files;
 mod linear_family;
 pub mod overrides;

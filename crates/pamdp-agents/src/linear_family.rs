@@ -96,7 +96,18 @@ impl Family for LinearFamily {
         Ok(Box::new(LinearLearner::new(preset(definition)?, seed)?))
     }
 
-    fn restore(&self, definition: &Value, state: &Value) -> Result<Box<dyn Learner>, PresetError> {
+    fn restore(
+        &self,
+        definition: &Value,
+        state: &Value,
+        sidecar: Option<&[u8]>,
+    ) -> Result<Box<dyn Learner>, PresetError> {
+        if sidecar.is_some() {
+            return Err(PresetError::Malformed {
+                field: "sidecar".into(),
+                message: "linear learners have none".into(),
+            });
+        }
         let state: LinearState = read(state).map_err(|e| e.within("learner"))?;
         let learner = LinearLearner::restore(preset(definition)?, &state).map_err(|e| e.within("learner"))?;
         Ok(Box::new(learner))

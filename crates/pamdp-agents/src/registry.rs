@@ -6,6 +6,7 @@ use pamdp_core::{Learner, ParamError};
 use pamdp_domains::{Domain, EnvSpec, Variant};
 use serde_json::Value;
 
+use crate::deep_family::DeepFamily;
 use crate::linear_family::LinearFamily;
 use crate::preset::PresetError;
 
@@ -58,8 +59,14 @@ pub trait Family: Sync {
     /// A learner at the start of its schedule, exploring with a generator seeded by `seed`.
     fn build(&self, definition: &Value, seed: u64) -> Result<Box<dyn Learner>, PresetError>;
 
-    /// A learner continuing from `state` (what [`Learner::state`] gave) exactly.
-    fn restore(&self, definition: &Value, state: &Value) -> Result<Box<dyn Learner>, PresetError>;
+    /// A learner continuing from `state` and `sidecar` (what [`Learner::state`] and
+    /// [`Learner::sidecar`] gave) exactly.
+    fn restore(
+        &self,
+        definition: &Value,
+        state: &Value,
+        sidecar: Option<&[u8]>,
+    ) -> Result<Box<dyn Learner>, PresetError>;
 
     /// A learner at the start of its schedule with the weights of a version-1 agent file (`omega`,
     /// `theta`), for families that had such files.
@@ -111,7 +118,7 @@ pub enum NoPresetError {
 }
 
 /// Every family.
-static FAMILIES: [&dyn Family; 1] = [&LinearFamily];
+static FAMILIES: [&dyn Family; 2] = [&LinearFamily, &DeepFamily];
 
 /// Every family, in listing order.
 pub fn families() -> &'static [&'static dyn Family] {

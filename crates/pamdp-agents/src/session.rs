@@ -101,13 +101,13 @@ impl Session {
                 Ok(Self::assemble(preset, seeds, learner, file.trained_episodes))
             }
             (SavedLearner::State { learner, .. }, Some(seed)) => {
-                let mut restored = family.restore(preset.definition(), &learner)?;
+                let mut restored = family.restore(preset.definition(), &learner, file.sidecar.as_deref())?;
                 let seeds = Seeds::new(seed);
                 restored.reseed(seeds.agent);
                 Ok(Self::assemble(preset, seeds, restored, file.trained_episodes))
             }
             (SavedLearner::State { learner, session }, None) => {
-                let restored = family.restore(preset.definition(), &learner)?;
+                let restored = family.restore(preset.definition(), &learner, file.sidecar.as_deref())?;
                 let mut this = Self::assemble(preset, Seeds::new(session.seed), restored, file.trained_episodes);
                 this.restore_session(&session)?;
                 Ok(this)
@@ -144,7 +144,8 @@ impl Session {
                     sampling: self.sampling.clone(),
                 },
             },
-        ))
+        )
+        .with_sidecar(self.learner.sidecar()))
     }
 
     /// Writes the session's agent file (atomically).

@@ -88,4 +88,11 @@ pub trait Learner: Send + Sync {
 
     /// The learned weights by name, for inspection.
     fn weights(&self) -> Vec<Weights>;
+
+    /// Bulk state too large for JSON (a replay memory), in the family's own versioned binary
+    /// format, saved beside the agent file; `None` (the default) when [`Learner::state`] is
+    /// complete on its own.
+    fn sidecar(&self) -> Option<Vec<u8>> {
+        None
+    }
 }

@@ -46,7 +46,9 @@ pub fn write(
     episodes: &[EpisodeRow],
     evals: &[EvalRow],
 ) -> Result<(), ExperimentError> {
-    let agent = session.to_file().map_err(|e| AgentFileError::malformed(path, e))?.to_json(path)?;
+    let file = session.to_file().map_err(|e| AgentFileError::malformed(path, e))?;
+    file.write_sidecar(path)?;
+    let agent = file.to_json(path)?;
     let csv = |write: &dyn Fn(&mut Vec<u8>) -> std::io::Result<()>| -> Result<String, ExperimentError> {
         let mut bytes = Vec::new();
         write(&mut bytes).map_err(|e| ExperimentError::io(path, e))?;

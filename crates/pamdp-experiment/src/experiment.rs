@@ -163,10 +163,12 @@ pub fn run_experiment(
             }
             write_episodes(&episodes_path(dir, run), &out.episodes)?;
             write_evals(&evals_path(dir, run), &out.evals)?;
-            if let Some(path) = checkpoint
-                && path.is_file()
-            {
-                std::fs::remove_file(&path).map_err(|e| ExperimentError::io(path, e))?;
+            if let Some(path) = checkpoint {
+                for file in [pamdp_agents::AgentFile::sidecar_path(&path), path] {
+                    if file.is_file() {
+                        std::fs::remove_file(&file).map_err(|e| ExperimentError::io(file, e))?;
+                    }
+                }
             }
             progress.run_finished(run, out.episodes.len() as u64, out.seconds);
             Ok::<(), ExperimentError>(())

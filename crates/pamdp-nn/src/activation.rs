@@ -1,0 +1,43 @@
+//! Hidden-layer activations, forward in place and backward from the activated values.
+
+use serde::{Deserialize, Serialize};
+
+/// The activation after every hidden layer.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Activation {
+    /// `max(x, 0)`.
+    Relu,
+    /// `x` for `x > 0`, else `slope·x` (PyTorch's default slope is 0.01).
+    LeakyRelu {
+        /// The negative slope.
+        slope: f32,
+    },
+}
+
+impl Activation {
+    /// Leaky ReLU with PyTorch's default slope 0.01.
+    pub const LEAKY_RELU: Activation = Activation::LeakyRelu { slope: 0.01 };
+
+    /// Applies the activation to every element of `v`.
+    #[inline(always)]
+    pub fn apply(self, v: &mut [f32]) {
+        match self {
+            Activation::Relu => v.iter_mut().for_each(|x| *x = if *x > 0.0 { *x } else { 0.0 }),
+            Activation::LeakyRelu { slope } => v.iter_mut().for_each(|x| *x = if *x > 0.0 { *x } else { *x * slope }),
+        }
+    }
+
+    /// Turns `d = ∂L/∂y` into `∂L/∂x` in place, given the activated values `y` (`y > 0` exactly
+    /// where `x > 0`, both activations having a positive slope). Written as selects, which
+    /// vectorise, not branches.
+    #[inline(always)]
+    pub fn backward(self, y: &[f32], d: &mut [f32]) {
+        match self {
+            Activation::Relu => d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 }),
+            Activation::LeakyRelu { slope } => {
+                d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { *d * slope })
+            }
+        }
+    }
+}
