@@ -117,6 +117,13 @@ pub enum NoPresetError {
     Family(Box<dyn std::error::Error + Send + Sync>),
 }
 
+/// The kernel path the deep family's networks compute with in this process (`PAMDP_KERNEL` or
+/// the best this CPU runs), or `None` if `PAMDP_KERNEL` names none this CPU runs (building a deep
+/// learner then fails with the reason).
+pub fn kernel_path() -> Option<String> {
+    pamdp_deep::learner::kernel_from_env().ok().map(|k| k.path().to_string())
+}
+
 /// Every family.
 static FAMILIES: [&dyn Family; 2] = [&LinearFamily, &DeepFamily];
 

@@ -87,6 +87,13 @@ fn render_from_a_saved_agent_in_both_modes_on_both_domains() {
     }
 }
 
+#[test]
+fn render_a_saved_deep_agent_in_both_modes_on_both_domains() {
+    for preset in ["goal-mpdqn", "platform-paddpg"] {
+        render_saved_agent(preset);
+    }
+}
+
 fn render_saved_agent(preset: &str) {
     let dir = tempfile::tempdir().unwrap();
     let agent = dir.path().join("agent.json");

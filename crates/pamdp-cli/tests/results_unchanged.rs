@@ -1,6 +1,7 @@
 //! What the software computes does not change: `pamdp train --preset P --seed 0` gives, for every
 //! built-in preset, the `mean_return` recorded bit for bit in `fixtures/train-seed0.json` (the
-//! values of the release that introduced the fixture), over the recorded number of episodes.
+//! values of the release that introduced the preset), over the recorded number of episodes (a
+//! deep preset's short test budget, given with `--episodes`).
 //!
 //! A refactoring that changes any draw, any floating-point operation order or the schedule of any
 //! preset changes these bits. A deliberate change of results regenerates the fixture and says why.
@@ -24,7 +25,12 @@ fn fixture() -> serde_json::Map<String, Value> {
 /// Trains `preset` with seed 0 on the default budget and compares with the fixture.
 fn check(preset: &str) {
     let expected = fixture().remove(preset).unwrap_or_else(|| panic!("{preset} is not in the fixture"));
-    let out = pamdp(&["train", "--preset", preset, "--seed", "0"]);
+    let episodes = expected["episodes"].as_u64().expect("episodes").to_string();
+    let mut args = vec!["train", "--preset", preset, "--seed", "0"];
+    if common::deep_budget(preset).is_some() {
+        args.extend(["--episodes", &episodes]);
+    }
+    let out = pamdp(&args);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{preset}: {}", String::from_utf8_lossy(&out.stderr));
     let summary: Value = serde_json::from_str(stdout.lines().last().unwrap_or_default()).expect("a JSON summary");

@@ -1,5 +1,6 @@
-//! `pamdp train --resume`: for every preset, 10 000 episodes saved and resumed for 10 000 more give
-//! byte for byte the episodes (`--out`) and the saved agent (`--save`) of 20 000 in one go; and a
+//! `pamdp train --resume`: for every preset, 10 000 episodes (a deep preset: its short test
+//! budget) saved and resumed for as many more give byte for byte the episodes (`--out`), the
+//! saved agent (`--save`) and, for a deep agent, its replay memory of the run in one go; and a
 //! resume asks for a consistent command line.
 
 #[macro_use]
@@ -27,10 +28,11 @@ fn rows(path: &Path) -> Vec<String> {
 fn check(preset: &str) {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    train(d, "whole", &["--preset", preset, "--seed", "3"], 20_000);
-    train(d, "first", &["--preset", preset, "--seed", "3"], 10_000);
+    let half = common::deep_budget(preset).unwrap_or(10_000);
+    train(d, "whole", &["--preset", preset, "--seed", "3"], 2 * half);
+    train(d, "first", &["--preset", preset, "--seed", "3"], half);
     let first = d.join("first.json");
-    train(d, "second", &["--resume", first.to_str().unwrap()], 10_000);
+    train(d, "second", &["--resume", first.to_str().unwrap()], half);
     let mut halves = rows(&d.join("first.csv"));
     halves.extend(rows(&d.join("second.csv")));
     let whole = rows(&d.join("whole.csv"));
@@ -38,6 +40,10 @@ fn check(preset: &str) {
     assert!(halves == whole, "{preset}: the resumed episodes differ from the run in one go");
     let (second, whole) = (std::fs::read(d.join("second.json")).unwrap(), std::fs::read(d.join("whole.json")).unwrap());
     assert!(second == whole, "{preset}: the resumed agent differs from the run in one go");
+    if common::deep_budget(preset).is_some() {
+        let replay = |stem: &str| std::fs::read(d.join(format!("{stem}.replay"))).unwrap();
+        assert!(replay("second") == replay("whole"), "{preset}: the resumed replay memory differs");
+    }
 }
 
 for_every_preset!(check);

@@ -167,6 +167,13 @@ pub enum EnvError {
     /// The noise source did not match the simulator's draws (replay only).
     #[error(transparent)]
     Noise(#[from] NoiseError),
+    /// An environment outside the project (a Python one) failed; its own error is kept by the
+    /// caller that drives it.
+    #[error("the {env} environment failed")]
+    External {
+        /// The environment's name.
+        env: &'static str,
+    },
     /// A random stream was to be restored, but the environment's randomness is not a generator.
     #[error("the {env} environment does not draw from a generator, so its random stream cannot be restored")]
     NoiseNotRestorable {

@@ -18,6 +18,11 @@ impl Tolerance {
     /// The learner recordings' tolerance: 1e-9 relative and absolute.
     pub const LEARNERS: Tolerance = Tolerance::both(1e-9);
 
+    /// The deep agents' float32 quantities of order one (outputs, Q-values, targets, losses,
+    /// weights after a step): 1e-5 relative and absolute, ten times the largest difference of an
+    /// independent float64 re-implementation (`docs/deep.md` §12).
+    pub const DEEP: Tolerance = Tolerance::both(1e-5);
+
     /// `rtol = atol = tol`.
     pub const fn both(tol: f64) -> Self {
         Self { rtol: tol, atol: tol }

@@ -14,6 +14,9 @@ pub enum DeepError {
     /// The exploration state does not fit.
     #[error(transparent)]
     Explore(#[from] crate::explore::ExploreError),
+    /// The environment's spaces cannot be learned by these agents.
+    #[error("the deep agents cannot learn this environment: {0}")]
+    UnsupportedEnv(String),
     /// A saved state does not belong to the preset.
     #[error("the saved state does not fit the preset: {0}")]
     StateMismatch(String),

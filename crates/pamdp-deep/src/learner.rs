@@ -17,7 +17,7 @@ use crate::explore::{Draws, EpsilonSchedule, OrnsteinUhlenbeck, argmax, select_p
 use crate::nets::{Critic, PassthroughNet, PassthroughWork, QArch, QNet, QWork};
 use crate::paddpg::{PaddpgNets, PaddpgUpdate, PaddpgUpdateConfig};
 use crate::pdqn::{PdqnNets, PdqnUpdate, PdqnUpdateConfig};
-use crate::preset::{DeepAlgorithm, DeepPreset, OutputInit};
+use crate::preset::{DeepAlgorithm, DeepPreset, OutputInit, Truncation};
 use crate::replay::{Batch, ReplayMemory};
 use crate::wrappers::DeepView;
 
@@ -115,6 +115,18 @@ pub fn kernel_from_env() -> Result<Kernel, DeepError> {
         Ok(name) if !name.is_empty() => Ok(Kernel::new(name.parse()?)?),
         _ => Ok(Kernel::best()),
     }
+}
+
+/// The networks need a state and at least one continuous parameter.
+fn check_view(view: &DeepView) -> Result<(), DeepError> {
+    if view.state_dim() == 0 || view.param_dim() == 0 {
+        return Err(DeepError::UnsupportedEnv(format!(
+            "it needs observations and at least one action parameter, and has {} observation values and {} parameters",
+            view.state_dim(),
+            view.param_dim()
+        )));
+    }
+    Ok(())
 }
 
 fn view_of(domain: Domain) -> DeepView {
@@ -290,6 +302,7 @@ impl DeepLearner {
     /// A fresh learner of `preset`'s algorithm on an environment seen through `view` (a user's
     /// own environment: [`DeepView::from_bounds`]); `preset.env` is then not used.
     pub fn with_view(preset: DeepPreset, view: DeepView, seed: u64) -> Result<DeepLearner, DeepError> {
+        check_view(&view)?;
         let mut init = rng_from_seed(derive_seed(seed, "init", 0));
         let brain = Brain::build(&preset, &view, &mut init);
         DeepLearner::assemble(preset, view, brain, rng_from_seed(seed))
@@ -343,6 +356,7 @@ impl DeepLearner {
         state: DeepState,
         memory: ReplayMemory,
     ) -> Result<DeepLearner, DeepError> {
+        check_view(&view)?;
         let brain = match (state.nets, &preset.algorithm) {
             (SavedNets::Paddpg(nets), DeepAlgorithm::Paddpg(_)) => Brain::from_paddpg(&preset, nets),
             (SavedNets::Pdqn(nets), a) if a.pdqn().is_some_and(|(arch, _)| arch == nets.q.arch) => {
@@ -413,6 +427,7 @@ impl DeepLearner {
             DeepAlgorithm::Paddpg(p) => p.store_terminals,
             _ => true,
         };
+        let store_truncation = c.truncation == Truncation::AsTerminal;
         let epsilon = self.epsilon.value(episode);
         let obs = env.reset(None);
         self.view.observe(obs, &mut self.state).map_err(|e| update_error(episode, "observation", e))?;
@@ -432,6 +447,7 @@ impl DeepLearner {
             self.row = row;
             let step = env.step(&self.action).map_err(|cause| LearnError::Env { episode, cause })?;
             let (reward, done) = (step.reward, step.done());
+            let terminal = store_terminals && (step.terminated || (step.truncated && store_truncation));
             ret += reward;
             decisions += 1;
             frames += u64::from(step.frames);
@@ -447,7 +463,7 @@ impl DeepLearner {
             );
             let stored = (reward * reward_scale) as f32;
             self.memory
-                .push(&self.state, &self.row, stored, &self.next_state, done && store_terminals)
+                .push(&self.state, &self.row, stored, &self.next_state, terminal)
                 .map_err(|e| update_error(episode, "replay memory", e))?;
             self.steps += 1;
             if self.steps >= batch_size && self.steps >= threshold {

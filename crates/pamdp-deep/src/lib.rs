@@ -3,6 +3,7 @@
 pub mod error;
 pub mod explore;
 pub mod learner;
+mod multipass;
 pub mod nets;
 pub mod paddpg;
 pub mod pdqn;

@@ -5,6 +5,8 @@
 //! activations in a work buffer sized once, so forward and backward passes allocate nothing.
 
 use pamdp_nn::{Kernel, Linear, Mlp, MlpCache, MlpGrad};
+
+use crate::multipass::{self, MultiPassWork};
 use serde::{Deserialize, Serialize};
 
 /// How the Q-network sees the action parameters (`docs/deep.md` §4.1–§4.3).
@@ -41,6 +43,7 @@ pub struct QWork {
     caches: Vec<MlpCache>,
     d_out: Vec<f32>,
     d_in: Vec<f32>,
+    cheap: Option<MultiPassWork>,
 }
 
 impl QNet {
@@ -70,6 +73,14 @@ impl QNet {
 
     /// Buffers for batches of up to `capacity` rows.
     pub fn work(&self, capacity: usize) -> QWork {
+        let mut w = self.work_k_pass(capacity);
+        w.cheap = (self.arch == QArch::MultiPass && multipass::applies(&self.nets[0]))
+            .then(|| MultiPassWork::new(&self.nets[0], capacity));
+        w
+    }
+
+    /// Buffers that evaluate MP-DQN's network as K full passes (what the cheaper form must equal).
+    pub fn work_k_pass(&self, capacity: usize) -> QWork {
         let pass_rows = self.pass_rows(capacity);
         let widest = (0..self.num_actions()).map(|k| self.input_width(k)).max().unwrap_or(0);
         QWork {
@@ -79,6 +90,7 @@ impl QNet {
             caches: self.nets.iter().map(|n| n.cache(pass_rows)).collect(),
             d_out: vec![0.0; pass_rows * self.num_actions()],
             d_in: vec![0.0; pass_rows * widest],
+            cheap: None,
         }
     }
 
@@ -103,6 +115,10 @@ impl QNet {
                 }
                 let out = self.nets[0].forward(kern, &w.input, rows, &mut w.caches[0]);
                 q[..rows * na].copy_from_slice(out);
+            }
+            QArch::MultiPass if w.cheap.is_some() => {
+                let cheap = w.cheap.as_mut().expect("checked");
+                multipass::forward(kern, &self.nets[0], ns, &self.offsets, s, x, rows, cheap, q);
             }
             QArch::MultiPass => {
                 let width = ns + np;
@@ -165,6 +181,11 @@ impl QNet {
                         dx[b * np..(b + 1) * np].copy_from_slice(src);
                     }
                 }
+            }
+            QArch::MultiPass if w.cheap.is_some() => {
+                let cheap = w.cheap.as_mut().expect("checked");
+                let g = grads.map(|g| &mut g[0]);
+                multipass::backward(kern, &self.nets[0], ns, &self.offsets, cheap, dq, g, dx);
             }
             QArch::MultiPass => {
                 let d_out = &mut w.d_out[..rows * na * na];

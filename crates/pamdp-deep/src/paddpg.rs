@@ -176,7 +176,7 @@ impl PaddpgUpdate {
         }
         let loss_critic = loss / rows as f32;
         nets.critic.backward(kern, &mut self.critic_work, &self.dq, Some(&mut self.grad_critic), None);
-        let grad_norm_critic = clip_grad_norm(&mut [&mut self.grad_critic], cfg.clip_grad);
+        let grad_norm_critic = clip_grad_norm(std::slice::from_mut(&mut self.grad_critic), cfg.clip_grad);
         nets.adam_critic.step(&mut nets.critic.mlp, &self.grad_critic);
 
         let u = nets.actor.forward(kern, states, rows, &mut self.actor_work);
@@ -191,7 +191,7 @@ impl PaddpgUpdate {
             self.upstream[j] = -self.delta[j];
         }
         nets.actor.backward(kern, &mut self.actor_work, &self.upstream[..rows * nu], &mut self.grad_actor);
-        let grad_norm_actor = clip_grad_norm(&mut [&mut self.grad_actor], cfg.clip_grad);
+        let grad_norm_actor = clip_grad_norm(std::slice::from_mut(&mut self.grad_actor), cfg.clip_grad);
         nets.adam_actor.step(&mut nets.actor.mlp, &self.grad_actor);
 
         soft_update_mlp(&mut nets.actor_target.mlp, &nets.actor.mlp, cfg.tau_actor);

@@ -211,10 +211,7 @@ impl PdqnUpdate {
         }
         let loss_q = loss / rows as f32;
         nets.q.backward(kern, &mut self.q_work, &self.dq, Some(&mut self.grads_q), None);
-        let grad_norm_q = {
-            let mut refs: Vec<&mut MlpGrad> = self.grads_q.iter_mut().collect();
-            clip_grad_norm(&mut refs, cfg.clip_grad)
-        };
+        let grad_norm_q = clip_grad_norm(&mut self.grads_q, cfg.clip_grad);
         for ((net, adam), g) in nets.q.nets.iter_mut().zip(&mut nets.adam_q).zip(&self.grads_q) {
             adam.step(net, g);
         }
@@ -260,7 +257,7 @@ impl PdqnUpdate {
             *u = -d;
         }
         nets.param.backward(kern, &mut self.param_work, &self.upstream[..rows * np], &mut self.grad_param);
-        let grad_norm_param = clip_grad_norm(&mut [&mut self.grad_param], cfg.clip_grad);
+        let grad_norm_param = clip_grad_norm(std::slice::from_mut(&mut self.grad_param), cfg.clip_grad);
         nets.adam_param.step(&mut nets.param.mlp, &self.grad_param);
 
         // 7. Soft updates of every tensor, the frozen passthrough included.

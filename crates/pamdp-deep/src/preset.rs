@@ -153,6 +153,21 @@ pub struct Common {
     pub clip_grad: f64,
     /// Rewards are multiplied by this before they are stored (Goal: 1/50).
     pub reward_scale: f64,
+    /// How a step the step limit truncated is stored (the reference: as a terminal).
+    #[serde(default)]
+    pub truncation: Truncation,
+}
+
+/// How a transition that ended an episode by truncation (Platform's 200-decision limit, not the
+/// dynamics) is stored (`docs/deep.md` §1.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Truncation {
+    /// As a terminal (`d = 1`), as the reference's scripts store it.
+    #[default]
+    AsTerminal,
+    /// As a non-terminal: the TD target bootstraps from the next state.
+    Bootstrap,
 }
 
 /// The P-DQN family's hyper-parameters.
@@ -353,6 +368,7 @@ fn pdqn_params(domain: Domain) -> PdqnParams {
             exploration: exploration(),
             clip_grad: clip,
             reward_scale: scale,
+            truncation: Truncation::AsTerminal,
         },
         q_optimiser: Optimiser::adam(1e-3),
         param_optimiser: Optimiser::adam(lr_param),
@@ -375,6 +391,7 @@ fn paddpg_params(domain: Domain, store_terminals: bool) -> PaddpgParams {
         exploration: exploration(),
         clip_grad: clip,
         reward_scale: scale,
+        truncation: Truncation::AsTerminal,
     };
     match domain {
         Domain::Platform => PaddpgParams {

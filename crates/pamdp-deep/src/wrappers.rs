@@ -197,6 +197,10 @@ pub fn goal_features(raw: &[f64]) -> [f64; 3] {
         // As numpy's clip, a NaN passes through.
         (grad * GOAL_LINE_X + y_int).clamp(-GOAL_HALF_WIDTH, GOAL_WIDTH)
     };
+    if norm == 0.0 {
+        // The reference divides by zero here (NaN); a ball on the keeper has no direction.
+        return [0.0, 0.0, projection];
+    }
     [dx / norm, dy / norm, projection]
 }
 

@@ -24,6 +24,10 @@ pub struct Manifest {
     pub pamdp_version: String,
     /// The git revision it was built from, if known.
     pub git_revision: Option<String>,
+    /// The kernel path the networks' products ran on (`avx2-fma` or `portable`; see
+    /// `pamdp_nn::KernelPath`): recorded for information, as every path gives the same bits.
+    #[serde(default)]
+    pub kernel: Option<String>,
     /// The resolved config: with the version, all a run's results depend on.
     pub config: ResolvedConfig,
     /// The paper's per-episode metric for this domain.
@@ -51,6 +55,7 @@ impl Manifest {
         Self {
             pamdp_version: env!("CARGO_PKG_VERSION").to_owned(),
             git_revision: option_env!("PAMDP_GIT_REVISION").map(str::to_owned),
+            kernel: pamdp_agents::registry::kernel_path(),
             metric: Metric::for_domain(config.preset.env().domain),
             seeds: (0..config.runs).map(|i| RunSeeds::new(config.seed, i)).collect(),
             config: config.clone(),

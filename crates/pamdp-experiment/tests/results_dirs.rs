@@ -274,3 +274,46 @@ fn checkpointing_or_not_is_the_same_experiment() {
     let again = run_experiment(&plain, &dir, &request(1, Shard::ALL), &NoProgress).unwrap();
     assert_eq!((again.computed.len(), again.skipped), (0, vec![0, 1]), "the runs are kept, not refused");
 }
+
+#[test]
+fn a_deep_experiment_resumes_from_checkpoints_with_their_replay_memories() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = r#"
+        name = "deep"
+        preset = "goal-mpdqn"
+        runs = 2
+        episodes = 160
+        seed = 5
+        [evaluation]
+        every = 80
+        episodes = 5
+    "#;
+    let plain = ResolvedConfig::from_toml(text, Path::new("deep.toml"), CliOverrides::default()).unwrap();
+    let checkpointed = ResolvedConfig { checkpoint_every: 50, ..plain.clone() };
+    let with_agents = RunRequest { save_agents: true, ..request(1, Shard::ALL) };
+    let whole = tmp.path().join("whole");
+    run_experiment(&plain, &whole, &with_agents, &NoProgress).unwrap();
+    let saved = |dir: &Path| -> Vec<Vec<u8>> {
+        (0..2)
+            .flat_map(|run| ["json", "replay"].map(|ext| dir.join(format!("agents/run-{run:03}.{ext}"))))
+            .map(|path| std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())))
+            .collect()
+    };
+    // Stopped in run 0 near episode 120 (checkpoints at 50 and 100, each with its replay memory).
+    let killed = tmp.path().join("killed");
+    let stop = StopAtEpisode { after: 120, asked: 0.into() };
+    let err = run_experiment(&checkpointed, &killed, &with_agents, &stop).unwrap_err();
+    assert!(matches!(err, ExperimentError::Interrupted), "{err}");
+    let mut left: Vec<String> = std::fs::read_dir(killed.join("checkpoints"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["run-000.json", "run-000.replay"], "the checkpoint and its replay memory");
+    let rest = StopAtEpisode { after: usize::MAX, asked: 0.into() };
+    run_experiment(&checkpointed, &killed, &with_agents, &rest).unwrap();
+    assert_eq!(rest.asked.load(std::sync::atomic::Ordering::SeqCst), 2 + 60 + 160, "run 0 goes on from episode 100");
+    assert_eq!(results(&killed), results(&whole), "the same files as an uninterrupted run");
+    assert_eq!(saved(&killed), saved(&whole), "the same agents and replay memories");
+    assert_eq!(std::fs::read_dir(killed.join("checkpoints")).unwrap().count(), 0, "nothing is left behind");
+}

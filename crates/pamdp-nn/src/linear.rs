@@ -4,12 +4,19 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ShapeError;
 use crate::kernel::Kernel;
-use crate::ops::{axpy, dot};
+use crate::ops::{dot, fma_chain};
 
-/// Outputs at least this wide are computed row by row as `b + Σ_i x_i·W[:, i]` (one fused
-/// multiply-add chain per output over the inputs in order); narrower ones as eight-lane
-/// [`dot`]s. The choice depends on the shape alone.
-const WIDE: usize = 8;
+/// The shape rule of every product: a result row at least [`WIDE`] wide is computed as fused
+/// multiply-add chains in order over the summed index ([`fma_chain`]); a narrower one element by
+/// element as eight-lane [`dot`]s. So `y = x·Wᵀ + b` is `b_o + Σ_i x_i·W_{o,i}` in input order
+/// when `out ≥ WIDE`, else `dot(x, W_o) + b_o`; `∂L/∂x` likewise by `in`; and every weight
+/// gradient is a chain over the rows in order. The choice depends on the shape alone.
+pub fn is_wide(width: usize) -> bool {
+    width >= WIDE
+}
+
+/// The width from which a result row counts as wide.
+pub const WIDE: usize = 32;
 
 /// A dense layer with `W ∈ R^{out×in}` (row-major, PyTorch's layout) and `b ∈ R^out`.
 ///
@@ -137,6 +144,11 @@ impl Linear {
         &self.wt[i * self.outputs..(i + 1) * self.outputs]
     }
 
+    /// `Wᵀ`, `[in, out]` row-major: row `i` holds the weights out of input `i`.
+    pub fn weight_t(&self) -> &[f32] {
+        &self.wt
+    }
+
     /// Changes the parameters through `f(W, b)` and keeps the transposed copy in step.
     pub fn modify(&mut self, f: impl FnOnce(&mut [f32], &mut [f32])) {
         f(&mut self.w, &mut self.b);
@@ -159,11 +171,9 @@ impl Linear {
             #[inline(always)]
             || {
                 for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
-                    if n_out >= WIDE {
+                    if is_wide(n_out) {
                         yr.copy_from_slice(&self.b);
-                        for (i, &xi) in xr.iter().enumerate() {
-                            axpy(xi, &self.wt[i * n_out..(i + 1) * n_out], yr);
-                        }
+                        fma_chain(xr, 1, &self.wt, n_out, n_in, yr);
                     } else {
                         for (o, yo) in yr.iter_mut().enumerate() {
                             *yo = dot(xr, &self.w[o * n_in..(o + 1) * n_in]) + self.b[o];
@@ -200,17 +210,13 @@ impl Linear {
                     }
                     if n_in >= n_out {
                         g.w.fill(0.0);
-                        for (xr, dyr) in x.chunks_exact(n_in).zip(dy.chunks_exact(n_out)) {
-                            for (o, &d) in dyr.iter().enumerate() {
-                                axpy(d, xr, &mut g.w[o * n_in..(o + 1) * n_in]);
-                            }
+                        for (o, gw) in g.w.chunks_exact_mut(n_in).enumerate() {
+                            fma_chain(&dy[o..], n_out, x, n_in, rows, gw);
                         }
                     } else {
                         g.scratch.fill(0.0);
-                        for (xr, dyr) in x.chunks_exact(n_in).zip(dy.chunks_exact(n_out)) {
-                            for (i, &xi) in xr.iter().enumerate() {
-                                axpy(xi, dyr, &mut g.scratch[i * n_out..(i + 1) * n_out]);
-                            }
+                        for (i, gt) in g.scratch.chunks_exact_mut(n_out).enumerate() {
+                            fma_chain(&x[i..], n_in, dy, n_out, rows, gt);
                         }
                         for o in 0..n_out {
                             for i in 0..n_in {
@@ -222,11 +228,9 @@ impl Linear {
                 if let Some(dx) = dx {
                     let dx = &mut dx[..rows * n_in];
                     for (dxr, dyr) in dx.chunks_exact_mut(n_in).zip(dy.chunks_exact(n_out)) {
-                        if n_in >= WIDE {
+                        if is_wide(n_in) {
                             dxr.fill(0.0);
-                            for (o, &d) in dyr.iter().enumerate() {
-                                axpy(d, &self.w[o * n_in..(o + 1) * n_in], dxr);
-                            }
+                            fma_chain(dyr, 1, &self.w, n_in, n_out, dxr);
                         } else {
                             for (i, dxi) in dxr.iter_mut().enumerate() {
                                 *dxi = dot(dyr, &self.wt[i * n_out..(i + 1) * n_out]);

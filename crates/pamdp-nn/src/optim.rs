@@ -115,7 +115,7 @@ impl StepConstants {
 
 /// PyTorch's `clip_grad_norm_`: the global L2 norm `n` over the tensors of `grads`, then every
 /// gradient multiplied by `min(max_norm/(n + 1e-6), 1)` (float32). Returns `n`.
-pub fn clip_grad_norm(grads: &mut [&mut MlpGrad], max_norm: f32) -> f32 {
+pub fn clip_grad_norm(grads: &mut [MlpGrad], max_norm: f32) -> f32 {
     let total_sq: f64 = grads
         .iter()
         .flat_map(|g| g.layers.iter())

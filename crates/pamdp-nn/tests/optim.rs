@@ -43,19 +43,19 @@ fn two_adam_steps_follow_the_pytorch_formula() {
 fn clipping_scales_only_norms_above_the_limit() {
     let mlp = one_layer(vec![0.0, 0.0], vec![0.0]);
     let mut small = grad_of(&mlp, vec![0.3, 0.4], vec![0.0]);
-    let n = clip_grad_norm(&mut [&mut small], 10.0);
+    let n = clip_grad_norm(std::slice::from_mut(&mut small), 10.0);
     assert!((n - 0.5).abs() < 1e-7);
     assert_eq!(small.layers[0].w, vec![0.3, 0.4], "a norm below the limit leaves the gradient as it is");
 
     let mut big = grad_of(&mlp, vec![3.0, 0.0], vec![4.0]);
-    let n = clip_grad_norm(&mut [&mut big], 1.0);
+    let n = clip_grad_norm(std::slice::from_mut(&mut big), 1.0);
     assert_eq!(n, 5.0);
     let coef = 1.0f32 / (5.0 + 1e-6);
     assert_eq!(big.layers[0].w, vec![3.0 * coef, 0.0]);
     assert_eq!(big.layers[0].b, vec![4.0 * coef]);
 
-    let (mut a, mut b) = (grad_of(&mlp, vec![3.0, 0.0], vec![0.0]), grad_of(&mlp, vec![0.0, 4.0], vec![0.0]));
-    assert_eq!(clip_grad_norm(&mut [&mut a, &mut b], 100.0), 5.0, "the norm is global over networks");
+    let mut both = [grad_of(&mlp, vec![3.0, 0.0], vec![0.0]), grad_of(&mlp, vec![0.0, 4.0], vec![0.0])];
+    assert_eq!(clip_grad_norm(&mut both, 100.0), 5.0, "the norm is global over networks");
 }
 
 #[test]

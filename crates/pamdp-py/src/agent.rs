@@ -13,10 +13,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use pamdp_agents::{AgentPreset, Session, registry};
-use pamdp_core::{EpisodeRecord, ParamAction};
+use pamdp_core::{EpisodeRecord, ObservationError, ParamAction, Weights};
 use pamdp_domains::{Domain, Variant};
 use pamdp_render::{RenderOptions, check_size, record_policy, render_episode};
 
+use crate::env_agent::is_env_agent_file;
 use crate::errors::{agent_file_error, chain, eval_error, learn_error, preset_error, render_error, value_error};
 use crate::sink::{PySink, records_to_columns};
 
@@ -151,21 +152,12 @@ impl CoreAgent {
         obs: &Bound<'py, PyAny>,
         deterministic: bool,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let obs: PyArrayLikeDyn<'py, f64, AllowTypeChange> = obs.extract()?;
-        let view = obs.as_array();
-        match view.ndim() {
-            1 => {
-                self.obs.clear();
-                self.obs.extend(view.iter().copied());
-                self.session.act(&self.obs, deterministic, &mut self.action).map_err(value_error)?;
-                let params = PyArray1::from_slice(py, &self.action.params);
-                Ok((self.action.index.into_pyobject(py)?.into_any(), params.into_any()))
-            }
-            2 => self.predict_batch(py, &view, deterministic),
-            n => Err(PyValueError::new_err(format!(
-                "an observation is 1-D (obs_dim,) or a 2-D batch (n, obs_dim), got {n} dimensions"
-            ))),
-        }
+        let Self { session, obs: buffer, action } = self;
+        let need = session.observation_dim();
+        let width = session.param_dims().into_iter().max().unwrap_or(0);
+        predict_observations(py, obs, need, width, buffer, action, &mut |values, action| {
+            session.act(values, deterministic, action)
+        })
     }
 
     /// `episodes` episodes of the greedy policy on the agent's evaluation environment (its stream
@@ -229,7 +221,17 @@ impl CoreAgent {
     #[staticmethod]
     #[pyo3(signature = (path, seed = None))]
     fn load(path: PathBuf, seed: Option<u64>) -> PyResult<Self> {
-        Session::load(&path, seed).map(Self::of).map_err(agent_file_error)
+        Session::load(&path, seed).map(Self::of).map_err(|err| {
+            if is_env_agent_file(&path) {
+                PyValueError::new_err(format!(
+                    "{} holds an agent of an environment of your own: load it with the environment, \
+                     load(path, env=env)",
+                    path.display()
+                ))
+            } else {
+                agent_file_error(err)
+            }
+        })
     }
 
     /// The preset's name.
@@ -308,11 +310,7 @@ impl CoreAgent {
     /// num_features)`, and `theta[a]`, one 1-D array per action).
     #[getter]
     fn weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let dict = PyDict::new(py);
-        for w in self.session.weights() {
-            dict.set_item(&w.name, PyArray1::from_vec(py, w.values).reshape(w.shape)?)?;
-        }
-        Ok(dict)
+        weights_dict(py, self.session.weights())
     }
 
     /// The preset, seed and trained episodes.
@@ -326,37 +324,65 @@ impl CoreAgent {
     }
 }
 
-impl CoreAgent {
-    /// Actions for the rows of a 2-D batch of observations.
-    fn predict_batch<'py>(
-        &mut self,
-        py: Python<'py>,
-        obs: &numpy::ndarray::ArrayViewD<'_, f64>,
-        deterministic: bool,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let (rows, columns) = (obs.shape()[0], obs.shape()[1]);
-        let expected = self.session.observation_dim();
-        if columns != expected {
-            return Err(PyValueError::new_err(format!(
-                "the observations have {columns} columns, but the agent's environment's observations have {expected} \\
-                 values"
-            )));
+/// Chooses the action for one observation (for [`predict_observations`]).
+pub type ActFn<'a> = dyn FnMut(&[f64], &mut ParamAction) -> Result<(), ObservationError> + 'a;
+
+/// What `predict` computes for `obs`, one observation `(need,)` or a 2-D batch `(n, need)`,
+/// with `act(values, action)` choosing one action: `(index, params)` or `(indices (n,), params
+/// (n, width) zero-padded)`. `buffer` and `action` are reused.
+pub fn predict_observations<'py>(
+    py: Python<'py>,
+    obs: &Bound<'py, PyAny>,
+    need: usize,
+    width: usize,
+    buffer: &mut Vec<f64>,
+    action: &mut ParamAction,
+    act: &mut ActFn<'_>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let obs: PyArrayLikeDyn<'py, f64, AllowTypeChange> = obs.extract()?;
+    let view = obs.as_array();
+    match view.ndim() {
+        1 => {
+            buffer.clear();
+            buffer.extend(view.iter().copied());
+            act(buffer, action).map_err(value_error)?;
+            let params = PyArray1::from_slice(py, &action.params);
+            Ok((action.index.into_pyobject(py)?.into_any(), params.into_any()))
         }
-        let width = self.session.param_dims().into_iter().max().unwrap_or(0);
-        let mut indices = Vec::with_capacity(rows);
-        let mut params = vec![0.0; rows * width];
-        let mut values = vec![0.0; columns];
-        for (row, observation) in obs.outer_iter().enumerate() {
-            values.iter_mut().zip(observation.iter()).for_each(|(v, o)| *v = *o);
-            self.session
-                .act(&values, deterministic, &mut self.action)
-                .map_err(|e| PyValueError::new_err(format!("observation row {row}: {e}")))?;
-            indices.push(i64::try_from(self.action.index).unwrap_or(i64::MAX));
-            params[row * width..][..self.action.params.len()].copy_from_slice(&self.action.params);
+        2 => {
+            let (rows, columns) = (view.shape()[0], view.shape()[1]);
+            if columns != need {
+                return Err(PyValueError::new_err(format!(
+                    "the observations have {columns} columns, but the agent's environment's observations have {need} \
+                     values"
+                )));
+            }
+            let mut indices = Vec::with_capacity(rows);
+            let mut params = vec![0.0; rows * width];
+            buffer.clear();
+            buffer.resize(columns, 0.0);
+            for (row, observation) in view.outer_iter().enumerate() {
+                buffer.iter_mut().zip(observation.iter()).for_each(|(v, o)| *v = *o);
+                act(buffer, action).map_err(|e| PyValueError::new_err(format!("observation row {row}: {e}")))?;
+                indices.push(i64::try_from(action.index).unwrap_or(i64::MAX));
+                params[row * width..][..action.params.len()].copy_from_slice(&action.params);
+            }
+            let params = PyArray1::from_vec(py, params).reshape([rows, width])?;
+            Ok((PyArray1::from_vec(py, indices).into_any(), params.into_any()))
         }
-        let params = PyArray1::from_vec(py, params).reshape([rows, width])?;
-        Ok((PyArray1::from_vec(py, indices).into_any(), params.into_any()))
+        n => Err(PyValueError::new_err(format!(
+            "an observation is 1-D (obs_dim,) or a 2-D batch (n, obs_dim), got {n} dimensions"
+        ))),
     }
+}
+
+/// Copies of learned weights as a dict of numpy arrays of their shapes.
+pub fn weights_dict(py: Python<'_>, weights: Vec<Weights>) -> PyResult<Bound<'_, PyDict>> {
+    let dict = PyDict::new(py);
+    for w in weights {
+        dict.set_item(&w.name, PyArray1::from_vec(py, w.values).reshape(w.shape)?)?;
+    }
+    Ok(dict)
 }
 
 #[cfg(test)]

@@ -61,7 +61,7 @@ pub fn env_error(err: EnvError) -> PyErr {
         EnvError::Action(_) | EnvError::StateLength { .. } | EnvError::InvalidState { .. } => {
             PyValueError::new_err(message)
         }
-        EnvError::NoiseNotRestorable { .. } => Error::new_err(message),
+        EnvError::NoiseNotRestorable { .. } | EnvError::External { .. } => Error::new_err(message),
     }
 }
 

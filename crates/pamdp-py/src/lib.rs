@@ -4,8 +4,9 @@
 //! with seeded, zero or recorded noise and RGB rendering; [`vector::CoreVecEnv`], N copies
 //! stepped in one call ([`batch`] holds its logic); [`actions`], the one reader of Python actions
 //! for both; [`agent::CoreAgent`], a training session of any learner, trained and queried from
-//! Python, and [`agent::presets`], the built-in presets; [`experiment::run_experiment`], `pamdp run` from Python; and the exceptions of
-//! [`errors`].
+//! Python, and [`agent::presets`], the built-in presets; [`env_agent::CoreEnvAgent`], a deep
+//! agent training on a user's own Gymnasium environment stepped through Python;
+//! [`experiment::run_experiment`], `pamdp run` from Python; and the exceptions of [`errors`].
 //! The Gymnasium environments and the stable-baselines3-style agents themselves are pure
 //! Python (`python/pamdp/envs.py`, `python/pamdp/agents.py`), because a `#[pyclass]` cannot
 //! subclass `gymnasium.Env`.
@@ -14,6 +15,7 @@ pub mod actions;
 pub mod agent;
 pub mod batch;
 pub mod core_env;
+pub mod env_agent;
 pub mod errors;
 pub mod experiment;
 pub mod simulator;
@@ -30,6 +32,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vector::CoreVecEnv>()?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add_class::<agent::CoreAgent>()?;
+    m.add_class::<env_agent::CoreEnvAgent>()?;
     m.add_function(wrap_pyfunction!(agent::presets, m)?)?;
     m.add("Error", py.get_type::<errors::Error>())?;
     m.add("ResetNeeded", py.get_type::<errors::ResetNeeded>())?;

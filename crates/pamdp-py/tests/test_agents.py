@@ -31,6 +31,18 @@ COLUMNS = {"episode", "phase", "return", "success", "decisions", "frames"}
         (pamdp.DirectEnac, "pamdp/Platform-orig-v0", {}, "platform-direct-enac-orig"),
         (pamdp.FixedSarsa, "pamdp/Goal-orig-v0", {}, "goal-fixed-sarsa-orig"),
         (pamdp.FixedSarsa, "pamdp/Platform-orig-v0", {}, "platform-fixed-sarsa-orig"),
+        (pamdp.PDQN, "pamdp/Platform-v0", {}, "platform-pdqn"),
+        (pamdp.PDQN, "pamdp/Goal-v0", {}, "goal-pdqn"),
+        (pamdp.MPDQN, "pamdp/Platform-v0", {}, "platform-mpdqn"),
+        (pamdp.MPDQN, "pamdp/Goal-v0", {}, "goal-mpdqn"),
+        (pamdp.MPDQN, None, {}, "platform-mpdqn"),
+        (pamdp.SPDQN, "pamdp/Platform-v0", {}, "platform-spdqn"),
+        (pamdp.SPDQN, "pamdp/Goal-v0", {}, "goal-spdqn"),
+        (pamdp.PADDPG, "pamdp/Platform-v0", {}, "platform-paddpg"),
+        (pamdp.PADDPG, "pamdp/Goal-v0", {}, "goal-paddpg"),
+        (pamdp.PADDPG, "pamdp/Platform-v0", {"fixed_terminals": True}, "platform-paddpg-fixed"),
+        (pamdp.PADDPG, "pamdp/Goal-v0", {"fixed_terminals": True}, "goal-paddpg-fixed"),
+        (pamdp.PADDPG, "pamdp/Goal-v0", {"fixed_terminals": False}, "goal-paddpg"),
     ],
 )
 def test_the_preset_follows_from_the_environment_and_the_class(cls, env, kwargs, preset):
@@ -82,6 +94,12 @@ def test_the_earlier_names_keep_working():
         (lambda: pamdp.QPAMDP(seed=-1), ValueError, "seed"),
         (lambda: pamdp.QPAMDP(seed=2**64), ValueError, r"seed must lie in \[0, 2\*\*64\)"),
         (lambda: pamdp.QPAMDP(seed=1.5), TypeError, "seed"),
+        (lambda: pamdp.MPDQN("pamdp/Platform-orig-v0"), ValueError, "gym ports only .variant gym-port., not original"),
+        (lambda: pamdp.PDQN(preset="platform-qpamdp-mpdqn"), ValueError, "runs the qpamdp algorithm.*use QPAMDP"),
+        (lambda: pamdp.QPAMDP(preset="goal-mpdqn"), ValueError, "runs the mpdqn algorithm.*use MPDQN"),
+        (lambda: pamdp.SPDQN("pamdp/Goal-v0", preset="platform-spdqn"), ValueError, "is for pamdp/Platform-v0"),
+        (lambda: pamdp.PADDPG(fixed_terminals=True, preset="goal-paddpg"), ValueError, "fixed_terminals or preset"),
+        (lambda: pamdp.PADDPG(fixed_terminals=1), TypeError, "fixed_terminals must be True or False"),
     ],
 )
 def test_impossible_choices_are_explained(make_agent, error, message):
@@ -417,14 +435,36 @@ def assert_same_training(one, other):
     assert greedy_actions(one, seen) == greedy_actions(other, seen)
 
 
+DEEP_FIRST_CALL = {"pdqn": 400, "mpdqn": 400, "spdqn": 400, "paddpg": 160}
+"""Episodes of a deep agent's first call, past its first update: the warm-up of 500 (Platform
+P-DQN family) or 128 (Goal, PA-DDPG) decisions takes up to about 280 and 100 episodes of random
+play (checked below). Deep agents cost ~0.5-2 ms per decision, so their second call is short."""
+
+
+def budgets(preset):
+    """The first and second call's budgets of :func:`test_learning_in_two_calls_equals_learning_in_one`."""
+    if preset["family"] == "deep":
+        return DEEP_FIRST_CALL[preset["algorithm"]], 20
+    # past the first update, in the middle of a phase (the gym-port presets finish an eNAC batch
+    # past a budget, as MP-DQN does: the first call may run more)
+    return preset["min_episodes"] + 37, 2000
+
+
+def assert_past_the_first_update(agent):
+    """A deep agent's first call made updates: it stored more transitions than its warm-up."""
+    algorithm = agent.preset["algorithm"]
+    warm_up = max(algorithm["batch_size"], algorithm["initial_memory_threshold"])
+    assert agent.history["decisions"].sum() > warm_up + 50, "the first call reaches the first update"
+
+
 @pytest.mark.parametrize("preset", PRESETS, ids=[p["name"] for p in PRESETS])
 def test_learning_in_two_calls_equals_learning_in_one(preset, tmp_path):
-    first = preset["min_episodes"] + 37  # past the first update, in the middle of a phase (the
-    # gym-port presets finish an eNAC batch past a budget, as MP-DQN does: the first call may run more)
-    more = 2000
+    first, more = budgets(preset)
     whole = agent_of(preset).learn(first + more)
     split = agent_of(preset).learn(first)
     before = split.history
+    if preset["family"] == "deep":
+        assert_past_the_first_update(split)
     split.learn(more, reset_num_timesteps=False)
     for column in COLUMNS:
         np.testing.assert_array_equal(np.concatenate([before[column], split.history[column]]), whole.history[column])
@@ -435,9 +475,14 @@ def test_learning_in_two_calls_equals_learning_in_one(preset, tmp_path):
     resumed = pamdp.load_agent(tmp_path / "half.json").learn(more, reset_num_timesteps=False)
     np.testing.assert_array_equal(resumed.history["return"], whole.history["return"][len(before["return"]) :])
     assert_same_training(resumed, whole)
-    resumed.save(tmp_path / "resumed.json")
-    whole.save(tmp_path / "whole.json")
-    assert (tmp_path / "resumed.json").read_bytes() == (tmp_path / "whole.json").read_bytes()
+    resumed.save(tmp_path / "resumed" / "agent.json")  # one name: a deep agent's file names its replay file
+    whole.save(tmp_path / "whole" / "agent.json")
+    assert (tmp_path / "resumed" / "agent.json").read_bytes() == (tmp_path / "whole" / "agent.json").read_bytes()
+    replay = [tmp_path / run / "agent.replay" for run in ("resumed", "whole")]  # a deep agent's replay memory
+    if preset["family"] == "deep":
+        assert replay[0].read_bytes() == replay[1].read_bytes()
+    else:
+        assert not replay[1].exists()
 
 
 def test_the_preset_list_matches_the_classes_and_the_environments():

@@ -18,6 +18,16 @@ pub fn listed_presets() -> Vec<String> {
         .collect()
 }
 
+/// The short budget the per-preset tests give a deep preset (whose default, 20 000 episodes of
+/// network updates, is too long for a test): past the warm-up of its replay memory (Platform:
+/// 500 steps, Goal: 128), so every run takes hundreds of updates. `None` for the linear presets,
+/// which the tests run on their own budgets.
+pub fn deep_budget(preset: &str) -> Option<u64> {
+    let algorithm = preset.split_once('-').map_or("", |(_, rest)| rest);
+    let deep = ["pdqn", "mpdqn", "spdqn", "paddpg", "paddpg-fixed"].contains(&algorithm);
+    deep.then(|| if preset.starts_with("platform") { 300 } else { 120 })
+}
+
 /// One test per built-in preset, each calling `$check(name)`, and a test that every preset
 /// `pamdp presets` lists has one (a preset added without a test fails it).
 macro_rules! for_every_preset {
@@ -35,6 +45,16 @@ macro_rules! for_every_preset {
             platform_qpamdp_mpdqn => "platform-qpamdp-mpdqn",
             platform_qpamdp1_orig_2015 => "platform-qpamdp1-orig-2015",
             platform_qpamdp_inf_orig_2015 => "platform-qpamdp-inf-orig-2015",
+            goal_pdqn => "goal-pdqn",
+            goal_mpdqn => "goal-mpdqn",
+            goal_spdqn => "goal-spdqn",
+            goal_paddpg => "goal-paddpg",
+            goal_paddpg_fixed => "goal-paddpg-fixed",
+            platform_pdqn => "platform-pdqn",
+            platform_mpdqn => "platform-mpdqn",
+            platform_spdqn => "platform-spdqn",
+            platform_paddpg => "platform-paddpg",
+            platform_paddpg_fixed => "platform-paddpg-fixed",
         );
     };
     (@tests $check:ident; $($test:ident => $preset:literal),+ $(,)?) => {

@@ -1,5 +1,6 @@
 //! Networks and agents built from the reference's recorded tensors (PyTorch `named_parameters`).
 
+use pamdp_core::Tolerance;
 use pamdp_deep::nets::{Critic, PassthroughNet, QArch, QNet};
 use pamdp_nn::{Activation, Linear, Mlp};
 use serde_json::Value;
@@ -123,11 +124,11 @@ pub fn arch_of(agent: &str) -> QArch {
     }
 }
 
-/// `|got − want| ≤ 1e-5·max(1, |want|)` elementwise (O(1) quantities).
+/// [`Tolerance::DEEP`] elementwise (quantities of order one).
 pub fn assert_close(what: &str, got: &[f32], want: &[f32]) {
     assert_eq!(got.len(), want.len(), "{what}: lengths");
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!((g - w).abs() <= 1e-5 * w.abs().max(1.0), "{what}[{i}]: {g} vs {w}");
+        assert!(Tolerance::DEEP.close(f64::from(*g), f64::from(*w)), "{what}[{i}]: {g} vs {w}");
     }
 }
 

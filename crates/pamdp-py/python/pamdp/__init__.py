@@ -17,12 +17,31 @@ The paper's learners train on them with a stable-baselines3-style interface
     agent = pamdp.QPAMDP("pamdp/Platform-orig-v0", seed=0)
     agent.learn(20_000)                     # returns the agent; agent.history holds the record
     action, _ = agent.predict(obs)
+
+and so do the deep baselines of cycraig/MP-DQN (``pamdp.PDQN``, ``pamdp.MPDQN``,
+``pamdp.SPDQN``, ``pamdp.PADDPG``), on the gym ports or on a Gymnasium environment of your own
+with a parameterized action space (:mod:`pamdp.custom`)::
+
+    agent = pamdp.MPDQN("pamdp/Platform-v0", seed=0).learn(2000)
+    agent = pamdp.MPDQN(my_env).learn(500)  # steps my_env through Python
 """
 
 from gymnasium.envs.registration import register, registry
 
 from pamdp._core import AgentFileError, CoreEnv, Error, ReplayMismatch, ResetNeeded, TrainingError
-from pamdp.agents import QPAMDP, DirectEnac, EnacDirect, FixedSarsa, load_agent, presets
+from pamdp.agents import (
+    MPDQN,
+    PADDPG,
+    PDQN,
+    QPAMDP,
+    SPDQN,
+    DeepAgent,
+    DirectEnac,
+    EnacDirect,
+    FixedSarsa,
+    load_agent,
+    presets,
+)
 from pamdp.envs import ENV_VARIANTS, DomainName, GoalEnv, PamdpEnv, PlatformEnv, VariantName
 from pamdp.experiments import run_experiment
 from pamdp.seeds import SEED_LIMIT
@@ -30,9 +49,14 @@ from pamdp.vector import GoalVectorEnv, PamdpVectorEnv, PlatformVectorEnv
 
 __all__ = [
     "ENV_IDS",
+    "MPDQN",
+    "PADDPG",
+    "PDQN",
     "QPAMDP",
     "SEED_LIMIT",
+    "SPDQN",
     "AgentFileError",
+    "DeepAgent",
     "DirectEnac",
     "DomainName",
     "EnacDirect",

@@ -14,6 +14,7 @@ __all__ = [
     "AgentFileError",
     "CoreAgent",
     "CoreEnv",
+    "CoreEnvAgent",
     "CoreVecEnv",
     "Error",
     "ReplayMismatch",
@@ -160,7 +161,7 @@ class CoreAgent:
     def preset_json(self) -> str: ...
     @property
     def algorithm(self) -> str:
-        """``"qpamdp"``, ``"direct-enac"`` or ``"fixed-sarsa"``."""
+        """``"qpamdp"``, ``"direct-enac"``, ``"fixed-sarsa"``, ``"pdqn"``, ``"mpdqn"``, ``"spdqn"`` or ``"paddpg"``."""
     @property
     def family(self) -> str:
         """The learner family, e.g. ``"linear"``."""
@@ -183,3 +184,68 @@ class CoreAgent:
     @property
     def weights(self) -> dict[str, np.ndarray]:
         """Copies of the learned weights by name (linear: ``omega`` and ``theta[a]``)."""
+
+@final
+class CoreEnvAgent:
+    """A deep agent on a user's own Gymnasium environment (no stable-baselines3 API: see ``pamdp.agents``)."""
+
+    def __new__(
+        cls,
+        bridge: Any,
+        preset: str,
+        observation_bounds: tuple[list[float], list[float]],
+        param_bounds: list[tuple[list[float], list[float]]],
+        max_episode_steps: int | None = None,
+        seed: int = 0,
+        overrides_json: str | None = None,
+    ) -> Self: ...
+    def learn(
+        self,
+        episodes: int,
+        callback: Callable[[dict[str, Any]], bool | None] | None = None,
+        reset: bool = True,
+        progress: bool = False,
+    ) -> dict[str, np.ndarray]:
+        """As ``CoreAgent.learn``, stepping the environment through ``bridge``."""
+    @overload
+    def predict(self, obs: Sequence[float], deterministic: bool = True) -> tuple[int, np.ndarray]: ...
+    @overload
+    def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[Any, np.ndarray]:
+        """``(index, params)`` for one observation, ``(indices, params)`` for a 2-D batch."""
+    def evaluate(self, episodes: int) -> dict[str, Any]:
+        """``episodes``, ``mean_return``, ``success_rate``, ``mean_decisions`` of greedy episodes on the environment."""
+    def save(self, path: str | os.PathLike[str]) -> None: ...
+    @staticmethod
+    def load(
+        path: str | os.PathLike[str],
+        bridge: Any,
+        observation_bounds: tuple[list[float], list[float]],
+        param_bounds: list[tuple[list[float], list[float]]],
+        max_episode_steps: int | None = None,
+        seed: int | None = None,
+    ) -> CoreEnvAgent: ...
+    @property
+    def preset_name(self) -> str: ...
+    @property
+    def preset_json(self) -> str: ...
+    @property
+    def algorithm(self) -> str:
+        """``"pdqn"``, ``"mpdqn"``, ``"spdqn"`` or ``"paddpg"``."""
+    @property
+    def family(self) -> str:
+        """``"deep"``."""
+    @property
+    def seed(self) -> int: ...
+    @property
+    def trained_episodes(self) -> int: ...
+    @property
+    def episodes(self) -> int: ...
+    @property
+    def observation_dim(self) -> int: ...
+    @property
+    def num_actions(self) -> int: ...
+    @property
+    def param_dims(self) -> list[int]: ...
+    @property
+    def weights(self) -> dict[str, np.ndarray]:
+        """Copies of the networks' weights by name (``q0.0.weight``, ``param.0.bias``, …)."""

@@ -22,9 +22,12 @@ with ``preset=``, adjusted by keyword arguments: nested dicts of preset fields, 
 An agent trains on its own environment inside the core, seeded as ``pamdp train --seed``
 seeds a run: ``QPAMDP(preset=p, seed=s).learn(n)`` runs the episodes of
 ``pamdp train --preset p --seed s --episodes n``, and ``learn(a)`` then
-``learn(b, reset_num_timesteps=False)`` runs those of ``learn(a + b)``. An environment passed
-to the constructor only selects the preset; it is not stepped. Which preset serves a class on
-an environment is the Rust core's to say (``pamdp._core.CoreAgent.preset_for``).
+``learn(b, reset_num_timesteps=False)`` runs those of ``learn(a + b)``. One of pamdp's
+environments passed to the constructor only selects the preset; it is not stepped. Which preset
+serves a class on an environment is the Rust core's to say (``pamdp._core.CoreAgent.preset_for``).
+The deep agents (:class:`DeepAgent`: :class:`PDQN`, :class:`MPDQN`, :class:`SPDQN`,
+:class:`PADDPG`) also train on a Gymnasium environment of your own, which they step
+(:mod:`pamdp.custom`).
 
 Differences from stable-baselines3: ``learn`` counts episodes, not time steps (and its
 ``reset_num_timesteps`` restarts the algorithm's schedule and episode count on the current
@@ -44,6 +47,7 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 
 from pamdp import _core
+from pamdp.custom import EnvBridge, is_own_env, param_spaces
 from pamdp.envs import ENV_VARIANTS, DomainName, VariantName
 from pamdp.seeds import check_seed
 
@@ -60,11 +64,17 @@ scalars); returning ``False`` stops training."""
 
 AgentT = TypeVar("AgentT", bound="BaseAgent")
 
+AnyCore = _core.CoreAgent | _core.CoreEnvAgent
+"""The Rust agent: a session on one of pamdp's domains, or a deep agent on an environment of
+the user's own."""
+
 
 class BaseAgent:
     """An agent of one of the paper's algorithms over a :class:`pamdp._core.CoreAgent`.
 
-    Use the subclasses :class:`QPAMDP`, :class:`DirectEnac` and :class:`FixedSarsa`.
+    Use the subclasses :class:`QPAMDP`, :class:`DirectEnac` and :class:`FixedSarsa` (the
+    linear learners) and :class:`PDQN`, :class:`MPDQN`, :class:`SPDQN` and :class:`PADDPG` (the
+    deep ones, :class:`DeepAgent`).
     """
 
     ALGORITHM: ClassVar[str]
@@ -72,6 +82,10 @@ class BaseAgent:
 
     history: Record | None
     """The record of the last :meth:`learn` call (``None`` before the first)."""
+
+    _bridge: EnvBridge | None = None
+    """How a deep agent steps the environment of the user's own it trains on (``None`` on
+    pamdp's domains)."""
 
     def __init__(
         self,
@@ -96,13 +110,13 @@ class BaseAgent:
         """The built-in preset of this class for ``domain`` in ``variant``."""
         return _core.CoreAgent.preset_for(self.ALGORITHM, domain, variant, schedule)
 
-    def _init_core(self, core: _core.CoreAgent, wanted: tuple[DomainName, VariantName] | None) -> None:
+    def _init_core(self, core: AnyCore, wanted: tuple[DomainName, VariantName] | None) -> None:
         if core.algorithm != self.ALGORITHM:
             raise ValueError(
                 f"preset {core.preset_name!r} runs the {core.algorithm} algorithm, but {type(self).__name__} runs "
                 f"{self.ALGORITHM}; use {_class_for(core.algorithm).__name__} or another preset"
             )
-        if wanted is not None and wanted != (core.domain, core.variant):
+        if wanted is not None and isinstance(core, _core.CoreAgent) and wanted != (core.domain, core.variant):
             raise ValueError(
                 f"preset {core.preset_name!r} is for {_env_id(core.domain, core.variant)}, not {_env_id(*wanted)}"
             )
@@ -175,8 +189,11 @@ class BaseAgent:
         ``episode.gif`` (every simulator frame, captioned) and ``trajectory.csv`` (the state of
         every frame); ``size`` is the GIF's ``(width, height)`` (the stills are twice as large).
         Returns the four paths (keys ``png``, ``svg``, ``gif``, ``csv``) and the episode's
-        ``decisions``, ``frames``, ``outcome`` and ``return``.
+        ``decisions``, ``frames``, ``outcome`` and ``return``. Only pamdp's own domains are drawn:
+        an agent of an environment of your own raises ``NotImplementedError``.
         """
+        if not isinstance(self._core, _core.CoreAgent):
+            raise NotImplementedError("render_episode draws pamdp's own domains only, not an environment of your own")
         return self._core.render_episode(os.fspath(out_dir), check_seed(seed), bool(deterministic), size)
 
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -195,23 +212,33 @@ class BaseAgent:
         A missing file raises ``FileNotFoundError``, a file that is no usable agent file
         :class:`pamdp.AgentFileError`, an agent of another algorithm ``ValueError``.
         """
-        core = _core.CoreAgent.load(os.fspath(path), None if seed is None else check_seed(seed))
-        if core.algorithm != cls.ALGORITHM:
+        return cls._load(path, seed, None)
+
+    @classmethod
+    def _load(cls: type[AgentT], path: str | os.PathLike[str], seed: int | None, env: Any) -> AgentT:
+        core, bridge = _load_core(path, seed, env)
+        if core.algorithm != getattr(cls, "ALGORITHM", core.algorithm):
             raise ValueError(
                 f"{os.fspath(path)} holds a {core.algorithm} agent, but {cls.__name__} loads {cls.ALGORITHM} "
                 f"agents; use {_class_for(core.algorithm).__name__}.load or pamdp.load_agent"
             )
-        return cls._from_core(core)
+        return cls._load_into(core, bridge)
 
     @classmethod
-    def _from_core(cls: type[AgentT], core: _core.CoreAgent) -> AgentT:
+    def _from_core(cls: type[AgentT], core: AnyCore) -> AgentT:
         agent = cls.__new__(cls)
         agent._init_core(core, None)
         return agent
 
+    @classmethod
+    def _load_into(cls: type[AgentT], core: AnyCore, bridge: EnvBridge | None) -> AgentT:
+        agent = cls._from_core(core)
+        agent._bridge = bridge
+        return agent
+
     @property
-    def core(self) -> _core.CoreAgent:
-        """The Rust agent."""
+    def core(self) -> AnyCore:
+        """The Rust agent (:class:`pamdp._core.CoreEnvAgent` for an environment of your own)."""
         return self._core
 
     @property
@@ -227,8 +254,12 @@ class BaseAgent:
 
     @property
     def env_id(self) -> str:
-        """The registered environment id of the preset's domain and variant."""
-        return _env_id(self._core.domain, self._core.variant)
+        """The registered environment id of the preset's domain and variant (for an agent of an
+        environment of your own: the environment's ``spec.id``, or its class's qualified name if
+        it has no spec)."""
+        if isinstance(self._core, _core.CoreAgent):
+            return _env_id(self._core.domain, self._core.variant)
+        return _own_env_id(None if self._bridge is None else self._bridge.env)
 
     @property
     def seed(self) -> int:
@@ -320,7 +351,159 @@ class FixedSarsa(BaseAgent):
     ALGORITHM = "fixed-sarsa"
 
 
-AGENT_CLASSES: tuple[type[BaseAgent], ...] = (QPAMDP, DirectEnac, FixedSarsa)
+OWN_ENV_PRESET_DOMAIN: DomainName = "platform"
+"""Whose hyper-parameters a deep agent of an environment of your own uses by default: the
+algorithm's Platform preset (``platform-mpdqn`` etc.)."""
+
+
+class DeepAgent(BaseAgent):
+    """A deep agent as cycraig/MP-DQN runs it (``docs/deep.md``): the base of :class:`PDQN`,
+    :class:`MPDQN`, :class:`SPDQN` and :class:`PADDPG`.
+
+    On pamdp's gym ports (``pamdp/Platform-v0``, ``pamdp/Goal-v0``) the agent is the built-in
+    ``{domain}-{algorithm}`` preset and trains on its own environment inside the core, as the other
+    agents do; it sees the reference's scaled observations and acts with scaled parameters, the
+    scaling being part of the agent (a plain ``gym.make`` environment steps with its actions).
+    Only the gym ports have deep presets.
+
+    ``env`` may also be any Gymnasium environment of your own with a parameterized action
+    space (:mod:`pamdp.custom`: ``Tuple(Discrete(K), Tuple(Box_0, …, Box_{K-1}))``,
+    ``Tuple(Discrete(K), Box_0, …)`` or ``OneOf((Box_0, …))``) and a 1-D ``Box`` observation
+    space, all bounds finite. The agent then trains on that very environment, stepped through
+    Python: observations are scaled onto ``[-1, 1]`` by the declared bounds and parameters mapped
+    from ``[-1, 1]`` onto each action's box (clipped into it before ``step``), as the reference's
+    wrappers do for Platform and Goal. Its hyper-parameters are the algorithm's Platform preset's
+    (``platform-mpdqn`` etc.; ``preset=`` names another, e.g. ``"goal-mpdqn"``, and keyword
+    overrides apply as usual); its ``env`` field is not used. The first reset is seeded from
+    ``seed``; later resets continue the environment's stream. :meth:`evaluate` runs greedy
+    episodes on the same environment (``success_rate`` counts episodes whose last ``info`` has
+    a true ``is_success``). The environment must end its episodes (``terminated`` or
+    ``truncated``; ``gym.make`` adds the registered time limit). An exception the environment
+    raises stops :meth:`learn` or :meth:`evaluate` and propagates (the episodes already run
+    stay learned). :meth:`save` works as for any agent; :meth:`load` then needs the environment,
+    ``load(path, env=env)``. :meth:`render_episode` draws pamdp's own domains only.
+    """
+
+    def __init__(
+        self,
+        env: Any = None,
+        *,
+        preset: str | None = None,
+        seed: int = 0,
+        **overrides: Any,
+    ) -> None:
+        """See :class:`BaseAgent` and the class's description (``env`` may be an environment of
+        your own)."""
+        if not is_own_env(env):
+            super().__init__(env, preset=preset, seed=seed, **overrides)
+            return
+        spaces = param_spaces(env)
+        name = preset if preset is not None else self._default_preset(OWN_ENV_PRESET_DOMAIN, "gym-port")
+        bridge = EnvBridge(env, spaces)
+        core = _core.CoreEnvAgent(
+            bridge,
+            name,
+            spaces.observation_bounds,
+            spaces.param_bounds,
+            bridge.max_episode_steps,
+            check_seed(seed),
+            _overrides_json(overrides),
+        )
+        self._init_core(core, None)
+        self._bridge = bridge
+
+    @property
+    def env(self) -> Any:
+        """The environment of your own the agent trains on (``None`` on pamdp's domains, whose
+        environments live inside the core)."""
+        return None if self._bridge is None else self._bridge.env
+
+    def predict(self, observation: Any, deterministic: bool = True) -> tuple[Any, None]:
+        """As :meth:`BaseAgent.predict`; on an environment of your own, the action for one
+        observation is in that environment's format (``(index, (x_0, …, x_{K-1}))``, ``(index,
+        x_0, …, x_{K-1})`` or ``(index, x_index)``, the other actions' slots zeros clipped into
+        their boxes, the parameters clipped into the box and of its dtype), so that
+        ``env.step(action)`` takes it; a batch gives ``(indices, params)`` as on pamdp's
+        environments (unclipped)."""
+        action, state = super().predict(observation, deterministic)
+        if self._bridge is None or np.ndim(observation) != 1:
+            return action, state
+        index, params = action
+        return self._bridge.env_action(int(index), params), state
+
+    @classmethod
+    def load(cls: type[AgentT], path: str | os.PathLike[str], seed: int | None = None, env: Any = None) -> AgentT:
+        """As :meth:`BaseAgent.load`; an agent of an environment of your own needs ``env``, an
+        environment with the spaces it was saved with. The file holds no environment stream: the
+        agent goes on with ``env`` wherever that environment stands (the same environment object
+        continues exactly), or, with ``seed``, reseeds it at its next reset."""
+        return cls._load(path, seed, env)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Linear agents only: a deep agent's weights are :attr:`weights`."""
+        raise AttributeError(f"{type(self).__name__} has no omega: its networks' weights are in .weights")
+
+    @property
+    def theta(self) -> list[np.ndarray]:
+        """Linear agents only: a deep agent's weights are :attr:`weights`."""
+        raise AttributeError(f"{type(self).__name__} has no theta: its networks' weights are in .weights")
+
+
+class PDQN(DeepAgent):
+    """P-DQN (Xiong et al. 2018): a Q-network over the state and all actions' parameters, and a
+    parameter network proposing them (``docs/deep.md`` §4.2)."""
+
+    ALGORITHM = "pdqn"
+
+
+class MPDQN(DeepAgent):
+    """MP-DQN (Bester, James & Konidaris 2019): P-DQN whose Q-network runs one pass per action,
+    each seeing only that action's parameters (``docs/deep.md`` §4.3)."""
+
+    ALGORITHM = "mpdqn"
+
+
+class SPDQN(DeepAgent):
+    """SP-DQN (Bester, James & Konidaris 2019): P-DQN with one Q-network per action
+    (``docs/deep.md`` §4.4)."""
+
+    ALGORITHM = "spdqn"
+
+
+class PADDPG(DeepAgent):
+    """PA-DDPG (Hausknecht & Stone 2016): DDPG whose actor outputs action scores and all
+    parameters (``docs/deep.md`` §4.6, §6).
+
+    The reference stores every transition as non-terminal (``docs/deep.md`` §6.2), and so do the
+    default presets ``{domain}-paddpg``; ``fixed_terminals=True`` picks the corrected
+    ``{domain}-paddpg-fixed``, which stores each transition's end as the P-DQN agents do.
+    """
+
+    ALGORITHM = "paddpg"
+
+    def __init__(
+        self,
+        env: Any = None,
+        *,
+        fixed_terminals: bool | None = None,
+        preset: str | None = None,
+        seed: int = 0,
+        **overrides: Any,
+    ) -> None:
+        """See :class:`DeepAgent`; ``fixed_terminals`` cannot be given with ``preset``."""
+        if fixed_terminals is not None and preset is not None:
+            raise ValueError("give fixed_terminals or preset, not both: a preset fixes how it stores terminals")
+        if fixed_terminals is not None and not isinstance(fixed_terminals, (bool, np.bool_)):
+            raise TypeError(f"fixed_terminals must be True or False, got {fixed_terminals!r}")
+        self._schedule = "fixed" if fixed_terminals else None
+        super().__init__(env, preset=preset, seed=seed, **overrides)
+
+    def _default_preset(self, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
+        return super()._default_preset(domain, variant, self._schedule)
+
+
+AGENT_CLASSES: tuple[type[BaseAgent], ...] = (QPAMDP, DirectEnac, FixedSarsa, PDQN, MPDQN, SPDQN, PADDPG)
 """The agent classes, one per algorithm."""
 
 
@@ -335,11 +518,31 @@ def presets() -> list[dict[str, Any]]:
     ]
 
 
-def load_agent(path: str | os.PathLike[str], seed: int | None = None) -> BaseAgent:
+def load_agent(path: str | os.PathLike[str], seed: int | None = None, env: Any = None) -> BaseAgent:
     """The agent saved in ``path`` as an instance of its algorithm's class (see
-    :meth:`BaseAgent.load`)."""
-    core = _core.CoreAgent.load(os.fspath(path), None if seed is None else check_seed(seed))
-    return _class_for(core.algorithm)._from_core(core)
+    :meth:`BaseAgent.load`; an agent of an environment of your own needs that environment,
+    ``env``, see :meth:`DeepAgent.load`)."""
+    core, bridge = _load_core(path, seed, env)
+    return _class_for(core.algorithm)._load_into(core, bridge)
+
+
+def _load_core(path: str | os.PathLike[str], seed: int | None, env: Any) -> tuple[AnyCore, EnvBridge | None]:
+    """The Rust agent saved in ``path`` (with ``env`` for one of an environment of your own) and
+    the bridge to that environment."""
+    seed = None if seed is None else check_seed(seed)
+    if env is None:
+        return _core.CoreAgent.load(os.fspath(path), seed), None
+    if not is_own_env(env):
+        raise TypeError(
+            "env is for agents of an environment of your own (a gymnasium.Env that is not one of pamdp's); "
+            f"got {type(env).__name__}: load agents of pamdp's environments without env"
+        )
+    spaces = param_spaces(env)
+    bridge = EnvBridge(env, spaces)
+    core = _core.CoreEnvAgent.load(
+        os.fspath(path), bridge, spaces.observation_bounds, spaces.param_bounds, bridge.max_episode_steps, seed
+    )
+    return core, bridge
 
 
 def env_domain_variant(env: Any) -> tuple[DomainName, VariantName]:
@@ -350,8 +553,22 @@ def env_domain_variant(env: Any) -> tuple[DomainName, VariantName]:
         return ENV_VARIANTS[env]
     core = getattr(getattr(env, "unwrapped", env), "core", None)
     if not isinstance(core, _core.CoreEnv):
-        raise TypeError(f"env must be a pamdp environment id or an environment made from one, got {type(env).__name__}")
+        own = (
+            " (the deep agents PDQN, MPDQN, SPDQN and PADDPG also train on one of your own)" if is_own_env(env) else ""
+        )
+        raise TypeError(
+            f"env must be a pamdp environment id or an environment made from one{own}, got {type(env).__name__}"
+        )
     return core.domain, core.variant
+
+
+def _own_env_id(env: Any) -> str:
+    """An environment of your own's id: its ``spec.id``, or its class's qualified name."""
+    spec = getattr(env, "spec", None)
+    if spec is not None and getattr(spec, "id", None):
+        return str(spec.id)
+    unwrapped = getattr(env, "unwrapped", env)
+    return f"{type(unwrapped).__module__}.{type(unwrapped).__qualname__}"
 
 
 def _env_id(domain: DomainName, variant: VariantName) -> str:
