@@ -420,6 +420,7 @@ fn paddpg_params(domain: Domain, store_terminals: bool) -> PaddpgParams {
 /// The built-in preset `name`.
 pub fn builtin(name: &str) -> Option<DeepPreset> {
     let (domain_name, algorithm) = name.split_once('-')?;
+    let algorithm_name = algorithm;
     let domain = match domain_name {
         "goal" => Domain::Goal,
         "platform" => Domain::Platform,
@@ -445,9 +446,14 @@ pub fn builtin(name: &str) -> Option<DeepPreset> {
         Domain::Goal => "Goal",
         Domain::Platform => "Platform",
     };
+    let note = if algorithm_name == "mpdqn" {
+        format!(" (the algorithm; {domain_name}-qpamdp-mpdqn is Q-PAMDP as that repository runs it)")
+    } else {
+        String::new()
+    };
     Some(DeepPreset {
         name: name.to_owned(),
-        description: format!("{title}, {what}, as cycraig/MP-DQN runs it"),
+        description: format!("{title}, {what}, as cycraig/MP-DQN runs it{note}"),
         env: EnvSpec::new(domain, Variant::GymPort),
         episodes: 20_000,
         algorithm,

@@ -23,21 +23,29 @@ impl Activation {
     #[inline(always)]
     pub fn apply(self, v: &mut [f32]) {
         match self {
-            Activation::Relu => v.iter_mut().for_each(|x| *x = if *x > 0.0 { *x } else { 0.0 }),
-            Activation::LeakyRelu { slope } => v.iter_mut().for_each(|x| *x = if *x > 0.0 { *x } else { *x * slope }),
+            Activation::Relu => v.iter_mut().for_each(|x| *x = select(*x > 0.0, *x, 0.0)),
+            Activation::LeakyRelu { slope } => v.iter_mut().for_each(|x| *x = select(*x > 0.0, *x, *x * slope)),
         }
     }
 
     /// Turns `d = ∂L/∂y` into `∂L/∂x` in place, given the activated values `y` (`y > 0` exactly
-    /// where `x > 0`, both activations having a positive slope). Written as selects, which
-    /// vectorise, not branches.
+    /// where `x > 0`, both activations having a positive slope).
     #[inline(always)]
     pub fn backward(self, y: &[f32], d: &mut [f32]) {
         match self {
-            Activation::Relu => d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 }),
+            Activation::Relu => d.iter_mut().zip(y).for_each(|(d, &y)| *d = select(y > 0.0, *d, 0.0)),
             Activation::LeakyRelu { slope } => {
-                d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { *d * slope })
+                d.iter_mut().zip(y).for_each(|(d, &y)| *d = select(y > 0.0, *d, *d * slope))
             }
         }
     }
+}
+
+/// `if c { a } else { b }` as a bit mask, not a branch or a conditional store, so that the loops
+/// over it vectorise to a compare and two logical operations (a branch made one such update
+/// several times slower).
+#[inline(always)]
+fn select(c: bool, a: f32, b: f32) -> f32 {
+    let mask = u32::from(c).wrapping_neg();
+    f32::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
 }
