@@ -15,10 +15,13 @@
 //!    Adam;
 //! 4. soft updates of every target tensor, the passthrough included.
 //!
-//! It computes approximately what ours computes, not the same numbers (its own initial weights,
-//! its own summation orders). Candle's matmul backward forms the gradients of both operands
-//! whether or not one needs them, so it does more arithmetic than the update needs; the FLOPs
-//! both report (criterion's `elem/s`) are the update's own count, the same for both.
+//! It computes approximately what the reference computes, not the same numbers (its own initial
+//! weights, its own summation orders). This crate's update evaluates the multi-pass network in
+//! the cheaper form of `docs/deep.md` §4.3 (the state part of the first layer once per sample,
+//! only output k of pass k), which does about 40 % of the K-pass products; candle runs the K
+//! dense passes, and its matmul backward forms the gradients of both operands whether or not one
+//! is needed, so it does more arithmetic still. The throughput both report (criterion's
+//! `elem/s`) is the K-pass count of [`update_flops`], the same number for both.
 //!
 //! Candle runs on one thread: its CPU matmul uses `RAYON_NUM_THREADS` threads (else one per
 //! core), so this benchmark re-runs itself with `RAYON_NUM_THREADS=1` unless the variable is set.
@@ -49,8 +52,9 @@ const TAU_Q: f64 = 0.1;
 const TAU_PARAM: f64 = 0.001;
 const CLIP: f64 = 10.0;
 
-/// FLOPs of the update's products (as `benches/update.rs` counts them): per row-layer `in·out`
-/// multiply-adds; Q passes over `K·B` rows, parameter network passes over `B` rows.
+/// FLOPs of the update's products in the K-pass form (as `benches/update.rs`'s
+/// `pdqn_update_flops` counts them, 8 959 488): per row and layer `in·out` multiply-adds, ×2; Q
+/// passes over `K·B` rows, parameter network passes over `B` rows.
 fn update_flops() -> u64 {
     let (q, p, pt) = ((S + P) * H + H * K, S * H + H * P, S * P);
     let q_first = (S + P) * H;
@@ -181,6 +185,7 @@ fn fixed(l: &Layer) -> Fixed {
 }
 
 impl CandleMpdqn {
+    /// Fresh networks drawn from `rng` and `batch` as tensors.
     fn new(batch: &Batch, rng: &mut Rng) -> Result<CandleMpdqn> {
         let dev = Device::Cpu;
         let (q1, q2) = (layer(S + P, H, rng, &dev)?, layer(H, K, rng, &dev)?);
@@ -241,6 +246,7 @@ impl CandleMpdqn {
         mlp(s, l1, l2)? + linear(s, &pt.w, &pt.b)?
     }
 
+    /// One update; returns the Q loss.
     fn update(&mut self) -> Result<f32> {
         // 1. TD targets from the target networks.
         let x_next = self.param(

@@ -177,7 +177,7 @@ impl PaddpgUpdate {
         let loss_critic = loss / rows as f32;
         nets.critic.backward(kern, &mut self.critic_work, &self.dq, Some(&mut self.grad_critic), None);
         let grad_norm_critic = clip_grad_norm(std::slice::from_mut(&mut self.grad_critic), cfg.clip_grad);
-        nets.adam_critic.step(&mut nets.critic.mlp, &self.grad_critic);
+        nets.adam_critic.step(kern, &mut nets.critic.mlp, &self.grad_critic);
 
         let u = nets.actor.forward(kern, states, rows, &mut self.actor_work);
         self.outputs[..rows * nu].copy_from_slice(u);
@@ -192,7 +192,7 @@ impl PaddpgUpdate {
         }
         nets.actor.backward(kern, &mut self.actor_work, &self.upstream[..rows * nu], &mut self.grad_actor);
         let grad_norm_actor = clip_grad_norm(std::slice::from_mut(&mut self.grad_actor), cfg.clip_grad);
-        nets.adam_actor.step(&mut nets.actor.mlp, &self.grad_actor);
+        nets.adam_actor.step(kern, &mut nets.actor.mlp, &self.grad_actor);
 
         soft_update_mlp(&mut nets.actor_target.mlp, &nets.actor.mlp, cfg.tau_actor);
         soft_update(&mut nets.actor_target.passthrough, &nets.actor.passthrough, cfg.tau_actor);

@@ -213,7 +213,7 @@ impl PdqnUpdate {
         nets.q.backward(kern, &mut self.q_work, &self.dq, Some(&mut self.grads_q), None);
         let grad_norm_q = clip_grad_norm(&mut self.grads_q, cfg.clip_grad);
         for ((net, adam), g) in nets.q.nets.iter_mut().zip(&mut nets.adam_q).zip(&self.grads_q) {
-            adam.step(net, g);
+            adam.step(kern, net, g);
         }
 
         // 4. δ = ∂J/∂x at x = x(s), through the updated Q-network.
@@ -258,7 +258,7 @@ impl PdqnUpdate {
         }
         nets.param.backward(kern, &mut self.param_work, &self.upstream[..rows * np], &mut self.grad_param);
         let grad_norm_param = clip_grad_norm(std::slice::from_mut(&mut self.grad_param), cfg.clip_grad);
-        nets.adam_param.step(&mut nets.param.mlp, &self.grad_param);
+        nets.adam_param.step(kern, &mut nets.param.mlp, &self.grad_param);
 
         // 7. Soft updates of every tensor, the frozen passthrough included.
         for (t, o) in nets.q_target.nets.iter_mut().zip(&nets.q.nets) {

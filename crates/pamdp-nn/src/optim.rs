@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::kernel::Kernel;
 use crate::linear::Linear;
 use crate::mlp::{Mlp, MlpGrad};
 
@@ -65,14 +66,20 @@ impl Adam {
     /// `θ ← θ − (lr/(1−β₁ᵗ))·m/(√v/√(1−β₂ᵗ) + ε)`, in the float32 forms
     /// `m = fma(g, 1−β₁, m·β₁)`, `v = fma((1−β₂)·g, g, v·β₂)` and
     /// `θ = θ + (−lr/(1−β₁ᵗ))·m / (√v/√(1−β₂ᵗ) + ε)` with the constants rounded once to f32.
-    pub fn step(&mut self, mlp: &mut Mlp, grad: &MlpGrad) {
+    /// The loops run on `kern`'s instructions (any kernel gives the same bits).
+    pub fn step(&mut self, kern: &Kernel, mlp: &mut Mlp, grad: &MlpGrad) {
         self.step += 1;
         let c = StepConstants::new(&self.config, self.step);
         for (l, (layer, g)) in mlp.layers.iter_mut().zip(&grad.layers).enumerate() {
             let (m, v) = (&mut self.m[2 * l..2 * l + 2], &mut self.v[2 * l..2 * l + 2]);
             layer.modify(|w, b| {
-                c.apply(w, &g.w, &mut m[0], &mut v[0]);
-                c.apply(b, &g.b, &mut m[1], &mut v[1]);
+                kern.run(
+                    #[inline(always)]
+                    || {
+                        c.apply(w, &g.w, &mut m[0], &mut v[0]);
+                        c.apply(b, &g.b, &mut m[1], &mut v[1]);
+                    },
+                )
             });
         }
     }
@@ -104,6 +111,7 @@ impl StepConstants {
         }
     }
 
+    #[inline(always)]
     fn apply(&self, theta: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32]) {
         for (((p, &g), m), v) in theta.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
             *m = g.mul_add(self.one_minus_beta1, *m * self.beta1);

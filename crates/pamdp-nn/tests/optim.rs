@@ -1,6 +1,6 @@
 //! Adam, clipping and soft updates against hand-computed values.
 
-use pamdp_nn::{Activation, Adam, AdamConfig, Linear, Mlp, MlpGrad, clip_grad_norm, soft_update};
+use pamdp_nn::{Activation, Adam, AdamConfig, Kernel, Linear, Mlp, MlpGrad, clip_grad_norm, soft_update};
 
 fn one_layer(w: Vec<f32>, b: Vec<f32>) -> Mlp {
     Mlp { layers: vec![Linear::from_parts(2, 1, w, b).unwrap()], activation: Activation::Relu }
@@ -22,7 +22,7 @@ fn two_adam_steps_follow_the_pytorch_formula() {
     let (mut theta, mut m, mut v) = ([0.5f64, -1.0, 0.25], [0.0f64; 3], [0.0f64; 3]);
     for (t, g) in gs.iter().enumerate() {
         let grad = grad_of(&mlp, vec![g[0] as f32, g[1] as f32], vec![g[2] as f32]);
-        adam.step(&mut mlp, &grad);
+        adam.step(&Kernel::best(), &mut mlp, &grad);
         let t = t as i32 + 1;
         for j in 0..3 {
             m[j] = 0.9 * m[j] + 0.1 * g[j];
