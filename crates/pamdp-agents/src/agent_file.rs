@@ -14,7 +14,8 @@
 //! learner           the family's learner state (linear: omega, theta, episodes, rng, progress)
 //! session           seed, budget, and the training env's, evaluation env's and sampling streams
 //! sidecar           only for learners with bulk state (the deep agents' replay memory): the
-//!                   name, size and FNV-1a 64 checksum of the binary file saved beside this one
+//!                   size and FNV-1a 64 checksum of the binary file saved beside this one
+//!                   (same name, extension `replay`)
 //! ```
 //! Version 1 held `omega` and `theta` instead of `learner` and `session`: such a file loads as
 //! its weights at the start of the preset's schedule.
@@ -87,12 +88,12 @@ pub struct AgentFile {
     pub sidecar: Option<Vec<u8>>,
 }
 
-/// How an agent file names the binary file beside it, so a stale or foreign one is refused.
+/// What an agent file records of the binary file beside it ([`AgentFile::sidecar_path`]), so
+/// that a stale or foreign one is refused. The name is not recorded: it follows the agent file's,
+/// so equal runs give equal agent files whatever they are called.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SidecarRef {
-    /// The file's name, in the agent file's directory.
-    file: String,
     /// Its size.
     bytes: u64,
     /// Its FNV-1a 64 checksum, in hexadecimal.
@@ -219,7 +220,7 @@ impl AgentFile {
     }
 
     fn read_sidecar(reference: &SidecarRef, path: &Path) -> Result<Vec<u8>, AgentFileError> {
-        let file = path.parent().unwrap_or(Path::new("")).join(&reference.file);
+        let file = Self::sidecar_path(path);
         let bytes = std::fs::read(&file).map_err(|cause| FileError::new(&file, cause))?;
         let checksum = format!("{:016x}", fnv1a64(&bytes));
         if bytes.len() as u64 != reference.bytes || checksum != reference.fnv1a64 {
@@ -326,10 +327,6 @@ impl AgentFile {
             learner: learner.clone(),
             session: session.clone(),
             sidecar: self.sidecar.as_ref().map(|bytes| SidecarRef {
-                file: Self::sidecar_path(path)
-                    .file_name()
-                    .map(|n| n.to_string_lossy().into_owned())
-                    .unwrap_or_default(),
                 bytes: bytes.len() as u64,
                 fnv1a64: format!("{:016x}", fnv1a64(bytes)),
             }),
