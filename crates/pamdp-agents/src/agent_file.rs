@@ -326,10 +326,10 @@ impl AgentFile {
             preset: self.preset.clone(),
             learner: learner.clone(),
             session: session.clone(),
-            sidecar: self.sidecar.as_ref().map(|bytes| SidecarRef {
-                bytes: bytes.len() as u64,
-                fnv1a64: format!("{:016x}", fnv1a64(bytes)),
-            }),
+            sidecar: self
+                .sidecar
+                .as_ref()
+                .map(|bytes| SidecarRef { bytes: bytes.len() as u64, fnv1a64: format!("{:016x}", fnv1a64(bytes)) }),
         };
         serde_json::to_value(v2).map_err(|e| AgentFileError::malformed(path, e))
     }
