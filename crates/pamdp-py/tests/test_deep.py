@@ -76,7 +76,7 @@ def test_a_deep_agent_saves_its_replay_memory_beside_its_file(tmp_path):
     replay = tmp_path / "goal.replay"
     assert replay.is_file() and replay.stat().st_size > 0
     saved = json.loads(path.read_text())
-    assert saved["family"] == "deep" and saved["sidecar"]["file"] == "goal.replay"
+    assert saved["family"] == "deep" and set(saved["sidecar"]) == {"bytes", "fnv1a64"}
     assert saved["sidecar"]["bytes"] == replay.stat().st_size
     loaded = pamdp.MPDQN.load(path)
     assert isinstance(pamdp.load_agent(path), pamdp.MPDQN) and repr(loaded) == repr(agent)
