@@ -8,6 +8,8 @@
 
 mod common;
 
+use common::golden::{assert_bits_f32, assert_bits_f64};
+
 use std::collections::VecDeque;
 
 use common::golden;
@@ -89,22 +91,6 @@ impl Draws for Replayed {
             Draw::Normal(z) => z,
             other => panic!("normal asked for, {other:?} recorded"),
         }
-    }
-}
-
-#[track_caller]
-fn assert_bits_f64(mine: &[f64], reference: &[f64], what: &str) {
-    assert_eq!(mine.len(), reference.len(), "{what}: length");
-    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
-        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
-    }
-}
-
-#[track_caller]
-fn assert_bits_f32(mine: &[f32], reference: &[f32], what: &str) {
-    assert_eq!(mine.len(), reference.len(), "{what}: length");
-    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
-        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
     }
 }
 

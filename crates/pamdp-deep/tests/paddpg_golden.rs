@@ -4,10 +4,10 @@
 mod common;
 
 use common::golden::{f32s, load};
-use common::nets::{Tensors, assert_close, assert_normwise, critic, paddpg_actor};
+use common::nets::{Tensors, assert_close, assert_normwise, critic, memory_of, paddpg_actor};
 use pamdp_deep::explore::argmax;
 use pamdp_deep::paddpg::{PaddpgNets, PaddpgUpdate, PaddpgUpdateConfig};
-use pamdp_deep::replay::{Batch, ReplayMemory};
+use pamdp_deep::replay::Batch;
 use pamdp_nn::{AdamConfig, Kernel, Linear, Mlp};
 use serde_json::Value;
 
@@ -112,23 +112,11 @@ fn three_updates_match_the_reference() {
             tau_critic: config["tau_critic"].as_f64().unwrap(),
             clip_grad: config["clip_grad"].as_f64().unwrap() as f32,
         };
-        let mem = &file["replay_memory"];
-        let n = mem["nb_entries"].as_u64().unwrap() as usize;
-        let (s, a, r, s2, t) = (
-            f32s(&mem["states"]),
-            f32s(&mem["actions"]),
-            f32s(&mem["rewards"]),
-            f32s(&mem["next_states"]),
-            f32s(&mem["terminals"]),
+        assert!(
+            f32s(&file["replay_memory"]["terminals"]).iter().all(|&t| t == 0.0),
+            "the reference stores no PA-DDPG terminal"
         );
-        assert!(t.iter().all(|&t| t == 0.0), "the reference stores no PA-DDPG terminal");
-        let (ns, width) = (s.len() / n, a.len() / n);
-        let mut memory = ReplayMemory::new(n, ns, width).unwrap();
-        for i in 0..n {
-            memory
-                .push(&s[i * ns..(i + 1) * ns], &a[i * width..(i + 1) * width], r[i], &s2[i * ns..(i + 1) * ns], false)
-                .unwrap();
-        }
+        let memory = memory_of(&file);
         let batch_size = config["batch_size"].as_u64().unwrap() as usize;
         let mut batch = Batch::for_memory(&memory, batch_size);
         let mut update = PaddpgUpdate::new(&nets, batch_size);

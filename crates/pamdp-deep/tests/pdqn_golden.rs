@@ -5,10 +5,10 @@
 mod common;
 
 use common::golden::{f32s, load};
-use common::nets::{Tensors, arch_of, assert_close, assert_normwise, param_net, q_net};
+use common::nets::{Tensors, arch_of, assert_close, assert_normwise, memory_of, param_net, q_net};
 use pamdp_deep::explore::argmax;
 use pamdp_deep::pdqn::{ParamLoss, PdqnNets, PdqnUpdate, PdqnUpdateConfig};
-use pamdp_deep::replay::{Batch, ReplayMemory};
+use pamdp_deep::replay::Batch;
 use pamdp_nn::{AdamConfig, Kernel, MlpGrad};
 use serde_json::Value;
 
@@ -61,32 +61,6 @@ fn check_forward(case: &Case) {
         assert_close("all_action_parameters", &p, &f32s(&rec["all_action_parameters"]));
         assert_eq!(p.len(), np);
     }
-}
-
-fn memory_of(file: &Value) -> ReplayMemory {
-    let mem = &file["replay_memory"];
-    let n = mem["nb_entries"].as_u64().unwrap() as usize;
-    let (s, a, r, s2, t) = (
-        f32s(&mem["states"]),
-        f32s(&mem["actions"]),
-        f32s(&mem["rewards"]),
-        f32s(&mem["next_states"]),
-        f32s(&mem["terminals"]),
-    );
-    let (ns, width) = (s.len() / n, a.len() / n);
-    let mut memory = ReplayMemory::new(n, ns, width).unwrap();
-    for i in 0..n {
-        memory
-            .push(
-                &s[i * ns..(i + 1) * ns],
-                &a[i * width..(i + 1) * width],
-                r[i],
-                &s2[i * ns..(i + 1) * ns],
-                t[i] != 0.0,
-            )
-            .unwrap();
-    }
-    memory
 }
 
 /// A source of randomness that must not be used (the default objective draws nothing).

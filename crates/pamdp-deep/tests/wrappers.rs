@@ -5,6 +5,8 @@
 
 mod common;
 
+use common::golden::{assert_bits_f32, assert_bits_f64};
+
 use common::golden;
 use pamdp_deep::wrappers::{DeepView, GOAL_STATE_DIM, ParamScaler, StateScaler, WrapperError, goal_features};
 use serde_json::Value;
@@ -14,22 +16,6 @@ fn view(domain: &str) -> DeepView {
         "platform" => DeepView::platform(),
         "goal" => DeepView::goal(),
         other => panic!("unknown domain {other}"),
-    }
-}
-
-#[track_caller]
-fn assert_bits_f64(mine: &[f64], reference: &[f64], what: &str) {
-    assert_eq!(mine.len(), reference.len(), "{what}: length");
-    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
-        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
-    }
-}
-
-#[track_caller]
-fn assert_bits_f32(mine: &[f32], reference: &[f32], what: &str) {
-    assert_eq!(mine.len(), reference.len(), "{what}: length");
-    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
-        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
     }
 }
 

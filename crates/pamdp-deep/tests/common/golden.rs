@@ -203,3 +203,21 @@ fn describe(v: &Value) -> String {
         None => text,
     }
 }
+
+/// Equal bit for bit, element by element.
+#[track_caller]
+pub fn assert_bits_f64(mine: &[f64], reference: &[f64], what: &str) {
+    assert_eq!(mine.len(), reference.len(), "{what}: length");
+    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
+        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
+    }
+}
+
+/// Equal bit for bit, element by element.
+#[track_caller]
+pub fn assert_bits_f32(mine: &[f32], reference: &[f32], what: &str) {
+    assert_eq!(mine.len(), reference.len(), "{what}: length");
+    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
+        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
+    }
+}

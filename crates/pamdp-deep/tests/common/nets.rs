@@ -2,6 +2,7 @@
 
 use pamdp_core::Tolerance;
 use pamdp_deep::nets::{Critic, PassthroughNet, QArch, QNet};
+use pamdp_deep::replay::ReplayMemory;
 use pamdp_nn::{Activation, Linear, Mlp};
 use serde_json::Value;
 
@@ -138,4 +139,31 @@ pub fn assert_normwise(what: &str, got: &[f32], want: &[f32]) {
     let scale = want.iter().fold(0.0f32, |m, w| m.max(w.abs()));
     let worst = got.iter().zip(want).fold(0.0f32, |m, (g, w)| m.max((g - w).abs()));
     assert!(worst <= 1e-4 * scale || worst == 0.0, "{what}: max |d| {worst} vs max |ref| {scale}");
+}
+
+/// The recorded replay memory of an `update_*` file, in a memory of exactly its size.
+pub fn memory_of(file: &Value) -> ReplayMemory {
+    let mem = &file["replay_memory"];
+    let n = mem["nb_entries"].as_u64().unwrap() as usize;
+    let (s, a, r, s2, t) = (
+        f32s(&mem["states"]),
+        f32s(&mem["actions"]),
+        f32s(&mem["rewards"]),
+        f32s(&mem["next_states"]),
+        f32s(&mem["terminals"]),
+    );
+    let (ns, width) = (s.len() / n, a.len() / n);
+    let mut memory = ReplayMemory::new(n, ns, width).unwrap();
+    for i in 0..n {
+        memory
+            .push(
+                &s[i * ns..(i + 1) * ns],
+                &a[i * width..(i + 1) * width],
+                r[i],
+                &s2[i * ns..(i + 1) * ns],
+                t[i] != 0.0,
+            )
+            .unwrap();
+    }
+    memory
 }
