@@ -109,7 +109,8 @@ impl Draws for NoDraws {
     }
 }
 
-/// The kernel path of `PAMDP_KERNEL` (`avx2-fma` or `portable`), or the best this CPU runs.
+/// The kernel path of `PAMDP_KERNEL` (`avx512`, `avx2-fma` or `portable`), or the best this CPU
+/// runs.
 pub fn kernel_from_env() -> Result<Kernel, DeepError> {
     match std::env::var("PAMDP_KERNEL") {
         Ok(name) if !name.is_empty() => Ok(Kernel::new(name.parse()?)?),

@@ -13,7 +13,7 @@
 //! instead of `Σ_k Σ_b d_{kb}·s_b`), so it agrees within float32 rounding (tested).
 
 use pamdp_nn::linear::is_wide;
-use pamdp_nn::ops::{dot, fma_chain};
+use pamdp_nn::ops::{Chains, dot, fma_chain, fma_chain_from, fma_chains};
 use pamdp_nn::{Kernel, Mlp, MlpGrad};
 
 /// Whether the cheaper form applies: at least one hidden layer, the first one wide, and a
@@ -76,6 +76,8 @@ pub(crate) fn forward(
     let h1 = first.outputs();
     let wt = first.weight_t();
     let act = net.activation;
+    let last = net.layers.len() - 1;
+    let output = &net.layers[last];
     w.rows = rows;
     w.s[..rows * ns].copy_from_slice(&s[..rows * ns]);
     w.x[..rows * np].copy_from_slice(&x[..rows * np]);
@@ -83,25 +85,31 @@ pub(crate) fn forward(
     kern.run(
         #[inline(always)]
         || {
-            for b in 0..rows {
-                let row = &mut base[b * h1..(b + 1) * h1];
-                row.copy_from_slice(first.bias());
-                fma_chain(&s[b * ns..], 1, wt, h1, ns, row);
-            }
+            let base = &mut base[..rows * h1];
+            base.chunks_exact_mut(h1).for_each(|row| row.copy_from_slice(first.bias()));
+            let l = Chains { count: rows, n: ns, width: h1, a_step: ns, a_stride: 1, m_stride: h1, out_step: h1 };
+            fma_chains(kern, &l, s, wt, base);
             for k in 0..na {
                 let (lo, hi) = (offsets[k], offsets[k + 1]);
+                let wk = output.weight_row(k);
                 for b in 0..rows {
                     let r = k * rows + b;
-                    let pre = &mut h[0][r * h1..(r + 1) * h1];
-                    pre.copy_from_slice(&base[b * h1..(b + 1) * h1]);
-                    fma_chain(&x[b * np + lo..], 1, &wt[(ns + lo) * h1..], h1, hi - lo, pre);
-                    act.apply(pre);
+                    let h_r = &mut h[0][r * h1..(r + 1) * h1];
+                    let base_b = &base[b * h1..(b + 1) * h1];
+                    fma_chain_from(base_b, &x[b * np + lo..], &wt[(ns + lo) * h1..], h1, hi - lo, h_r, |v| {
+                        act.apply(v)
+                    });
+                    if last == 1 {
+                        q[b * na + k] = dot(h_r, wk) + output.bias()[k];
+                    }
                 }
             }
         },
     );
+    if last == 1 {
+        return;
+    }
     let total = na * rows;
-    let last = net.layers.len() - 1;
     for l in 1..last {
         let layer = &net.layers[l];
         let (before, after) = h.split_at_mut(l);
@@ -112,7 +120,6 @@ pub(crate) fn forward(
             || act.apply(out),
         );
     }
-    let output = &net.layers[last];
     let hl = output.inputs();
     let top = &h[last - 1];
     kern.run(
@@ -162,6 +169,7 @@ pub(crate) fn backward(
                     for (o, &wi) in out.iter_mut().zip(wk) {
                         *o = d * wi;
                     }
+                    act.backward(&h[last - 1][r * hl..(r + 1) * hl], out);
                 }
             }
             if let Some(g) = grad.as_deref_mut() {
@@ -173,7 +181,6 @@ pub(crate) fn backward(
                     g.b[k] = dq[k..].iter().step_by(na).take(rows).fold(0.0, |acc, &d| acc + d);
                 }
             }
-            act.backward(&h[last - 1][..total * hl], &mut dh[last - 1][..total * hl]);
         },
     );
     for l in (1..last).rev() {
@@ -212,9 +219,8 @@ pub(crate) fn backward(
                     }
                 }
                 grad_t.fill(0.0);
-                for i in 0..ns {
-                    fma_chain(&s[i..], ns, dsum, h1, rows, &mut grad_t[i * h1..(i + 1) * h1]);
-                }
+                let l = Chains { count: ns, n: rows, width: h1, a_step: 1, a_stride: ns, m_stride: h1, out_step: h1 };
+                fma_chains(kern, &l, s, dsum, grad_t);
                 for k in 0..na {
                     for j in offsets[k]..offsets[k + 1] {
                         let i = ns + j;
@@ -235,18 +241,23 @@ pub(crate) fn backward(
             #[inline(always)]
             || {
                 for k in 0..na {
+                    let (lo, hi) = (offsets[k], offsets[k + 1]);
                     for b in 0..rows {
                         let r = k * rows + b;
                         let d = &dpre[r * h1..(r + 1) * h1];
-                        for j in offsets[k]..offsets[k + 1] {
-                            let i = ns + j;
-                            dx[b * np + j] = if is_wide(n_in) {
-                                d.iter()
+                        let dxb = &mut dx[b * np + lo..b * np + hi];
+                        if is_wide(n_in) {
+                            for (j, dxj) in (lo..hi).zip(dxb) {
+                                let i = ns + j;
+                                *dxj = d
+                                    .iter()
                                     .enumerate()
-                                    .fold(0.0f32, |acc, (o, &dv)| dv.mul_add(first.weight()[o * n_in + i], acc))
-                            } else {
-                                dot(d, first.weight_column(i))
-                            };
+                                    .fold(0.0f32, |acc, (o, &dv)| dv.mul_add(first.weight()[o * n_in + i], acc));
+                            }
+                        } else {
+                            for (j, dxj) in (lo..hi).zip(dxb) {
+                                *dxj = dot(d, first.weight_column(ns + j));
+                            }
                         }
                     }
                 }

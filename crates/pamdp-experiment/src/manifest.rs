@@ -24,7 +24,7 @@ pub struct Manifest {
     pub pamdp_version: String,
     /// The git revision it was built from, if known.
     pub git_revision: Option<String>,
-    /// The kernel path the networks' products ran on (`avx2-fma` or `portable`; see
+    /// The kernel path the networks' products ran on (`avx512`, `avx2-fma` or `portable`; see
     /// `pamdp_nn::KernelPath`): recorded for information, as every path gives the same bits.
     #[serde(default)]
     pub kernel: Option<String>,

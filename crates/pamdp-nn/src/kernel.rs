@@ -4,6 +4,8 @@
 //! (`f32::mul_add`, one rounding per step, IEEE 754 `fusedMultiplyAdd`), so its bits are fixed by
 //! the shapes alone. The path only decides how fast that is computed:
 //!
+//! * [`KernelPath::Avx512`]: the loops compiled with AVX-512 (F, BW, CD, DQ, VL: x86-64-v4, Intel
+//!   since Skylake-SP, AMD since Zen 4), sixteen lanes per instruction;
 //! * [`KernelPath::Avx2Fma`]: the loops compiled with AVX2 and FMA enabled (x86-64 CPUs since
 //!   2013–2015), eight lanes per instruction and hardware fused multiply-adds;
 //! * [`KernelPath::Portable`]: the loops compiled for the build's baseline target. On AArch64 that
@@ -22,6 +24,9 @@ use thiserror::Error;
 /// The instruction path of the products, as chosen by the user or [`KernelPath::best`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum KernelPath {
+    /// AVX-512, x86-64-v4 (x86-64 only).
+    #[serde(rename = "avx512")]
+    Avx512,
     /// AVX2 with FMA (x86-64 only).
     #[serde(rename = "avx2-fma")]
     Avx2Fma,
@@ -32,11 +37,12 @@ pub enum KernelPath {
 
 impl KernelPath {
     /// Every path, the preferred first.
-    pub const ALL: [KernelPath; 2] = [KernelPath::Avx2Fma, KernelPath::Portable];
+    pub const ALL: [KernelPath; 3] = [KernelPath::Avx512, KernelPath::Avx2Fma, KernelPath::Portable];
 
-    /// The path's name: `avx2-fma` or `portable`.
+    /// The path's name: `avx512`, `avx2-fma` or `portable`.
     pub fn as_str(self) -> &'static str {
         match self {
+            KernelPath::Avx512 => "avx512",
             KernelPath::Avx2Fma => "avx2-fma",
             KernelPath::Portable => "portable",
         }
@@ -44,15 +50,12 @@ impl KernelPath {
 
     /// Whether this CPU can run the path.
     pub fn is_available(self) -> bool {
-        match self {
-            KernelPath::Avx2Fma => avx2_fma().is_some(),
-            KernelPath::Portable => true,
-        }
+        Token::of(self).is_some()
     }
 
-    /// The fastest path this CPU runs: AVX2 + FMA where available, else portable.
+    /// The fastest path this CPU runs: the first of [`KernelPath::ALL`] it can run.
     pub fn best() -> KernelPath {
-        if KernelPath::Avx2Fma.is_available() { KernelPath::Avx2Fma } else { KernelPath::Portable }
+        KernelPath::ALL.into_iter().find(|p| p.is_available()).unwrap_or(KernelPath::Portable)
     }
 }
 
@@ -66,7 +69,7 @@ impl fmt::Display for KernelPath {
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum KernelError {
     /// The name is not a path.
-    #[error("unknown kernel path '{0}': expected avx2-fma or portable")]
+    #[error("unknown kernel path '{0}': expected avx512, avx2-fma or portable")]
     Unknown(String),
     /// The CPU lacks the path's instructions.
     #[error("this CPU cannot run the {0} kernel path (use portable)")]
@@ -80,44 +83,46 @@ impl FromStr for KernelPath {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-type Avx2Token = pulp::x86::V3;
-
-#[cfg(target_arch = "x86_64")]
-fn avx2_fma() -> Option<Avx2Token> {
-    pulp::x86::V3::try_new()
+/// The instruction set a path runs on, once checked on this CPU.
+#[derive(Debug, Clone, Copy)]
+enum Token {
+    #[cfg(target_arch = "x86_64")]
+    Avx512(pulp::x86::V4),
+    #[cfg(target_arch = "x86_64")]
+    Avx2(pulp::x86::V3),
+    Portable,
 }
 
-#[cfg(not(target_arch = "x86_64"))]
-#[derive(Debug, Clone, Copy)]
-enum Avx2Token {}
-
-#[cfg(not(target_arch = "x86_64"))]
-fn avx2_fma() -> Option<Avx2Token> {
-    None
+impl Token {
+    fn of(path: KernelPath) -> Option<Token> {
+        match path {
+            #[cfg(target_arch = "x86_64")]
+            KernelPath::Avx512 => pulp::x86::V4::try_new().map(Token::Avx512),
+            #[cfg(target_arch = "x86_64")]
+            KernelPath::Avx2Fma => pulp::x86::V3::try_new().map(Token::Avx2),
+            #[cfg(not(target_arch = "x86_64"))]
+            KernelPath::Avx512 | KernelPath::Avx2Fma => None,
+            KernelPath::Portable => Some(Token::Portable),
+        }
+    }
 }
 
 /// A checked kernel path, ready to run loops: a copyable token.
 #[derive(Debug, Clone, Copy)]
 pub struct Kernel {
     path: KernelPath,
-    avx2: Option<Avx2Token>,
+    token: Token,
 }
 
 impl Kernel {
     /// The kernel for `path`; fails if this CPU cannot run it.
     pub fn new(path: KernelPath) -> Result<Kernel, KernelError> {
-        match path {
-            KernelPath::Portable => Ok(Kernel { path, avx2: None }),
-            KernelPath::Avx2Fma => {
-                avx2_fma().map(|t| Kernel { path, avx2: Some(t) }).ok_or(KernelError::Unavailable(path))
-            }
-        }
+        Token::of(path).map(|token| Kernel { path, token }).ok_or(KernelError::Unavailable(path))
     }
 
     /// The kernel of [`KernelPath::best`].
     pub fn best() -> Kernel {
-        Kernel::new(KernelPath::best()).unwrap_or(Kernel { path: KernelPath::Portable, avx2: None })
+        Kernel::new(KernelPath::best()).unwrap_or(Kernel { path: KernelPath::Portable, token: Token::Portable })
     }
 
     /// The path this kernel runs.
@@ -130,12 +135,12 @@ impl Kernel {
     /// on whether they were.
     #[inline(always)]
     pub fn run<R>(&self, f: impl FnOnce() -> R) -> R {
-        match self.avx2 {
+        match self.token {
             #[cfg(target_arch = "x86_64")]
-            Some(token) => token.vectorize(f),
-            #[cfg(not(target_arch = "x86_64"))]
-            Some(never) => match never {},
-            None => f(),
+            Token::Avx512(token) => token.vectorize(f),
+            #[cfg(target_arch = "x86_64")]
+            Token::Avx2(token) => token.vectorize(f),
+            Token::Portable => f(),
         }
     }
 }
@@ -149,7 +154,7 @@ mod tests {
         for p in KernelPath::ALL {
             assert_eq!(p.as_str().parse::<KernelPath>(), Ok(p));
         }
-        assert_eq!("avx512".parse::<KernelPath>(), Err(KernelError::Unknown("avx512".into())));
+        assert_eq!("avx-512".parse::<KernelPath>(), Err(KernelError::Unknown("avx-512".into())));
     }
 
     #[test]

@@ -4,11 +4,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ShapeError;
 use crate::kernel::Kernel;
-use crate::ops::{dot, fma_chain};
+use crate::ops::{Chains, dot, fma_chains};
 
 /// The shape rule of every product: a result row at least [`WIDE`] wide is computed as fused
-/// multiply-add chains in order over the summed index ([`fma_chain`]); a narrower one element by
-/// element as eight-lane [`dot`]s. So `y = x·Wᵀ + b` is `b_o + Σ_i x_i·W_{o,i}` in input order
+/// multiply-add chains in order over the summed index ([`crate::ops::fma_chain`], several rows
+/// at once by [`fma_chains`]); a narrower one element by element as 32-lane [`dot`]s. So `y = x·Wᵀ + b` is `b_o + Σ_i x_i·W_{o,i}` in input order
 /// when `out ≥ WIDE`, else `dot(x, W_o) + b_o`; `∂L/∂x` likewise by `in`; and every weight
 /// gradient is a chain over the rows in order. The choice depends on the shape alone.
 pub fn is_wide(width: usize) -> bool {
@@ -155,6 +155,17 @@ impl Linear {
         self.sync();
     }
 
+    /// `θ ← f(θ, θ_other)` for every parameter, `other` of the same shape (a soft target
+    /// update). Element-wise, so the transposed copy is updated the same way rather than
+    /// transposed again. Panics if the shapes differ.
+    pub fn blend(&mut self, other: &Linear, f: impl Fn(f32, f32) -> f32) {
+        assert_eq!((self.inputs, self.outputs), (other.inputs, other.outputs), "blend of different shapes");
+        let pairs = self.w.iter_mut().zip(&other.w).chain(self.b.iter_mut().zip(&other.b));
+        for (x, &y) in pairs.chain(self.wt.iter_mut().zip(&other.wt)) {
+            *x = f(*x, y);
+        }
+    }
+
     fn sync(&mut self) {
         for o in 0..self.outputs {
             for i in 0..self.inputs {
@@ -170,13 +181,22 @@ impl Linear {
         k.run(
             #[inline(always)]
             || {
-                for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
-                    if is_wide(n_out) {
-                        yr.copy_from_slice(&self.b);
-                        fma_chain(xr, 1, &self.wt, n_out, n_in, yr);
-                    } else {
+                if is_wide(n_out) {
+                    y.chunks_exact_mut(n_out).for_each(|yr| yr.copy_from_slice(&self.b));
+                    let l = Chains {
+                        count: rows,
+                        n: n_in,
+                        width: n_out,
+                        a_step: n_in,
+                        a_stride: 1,
+                        m_stride: n_out,
+                        out_step: n_out,
+                    };
+                    fma_chains(k, &l, x, &self.wt, y);
+                } else {
+                    for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
                         for (o, yo) in yr.iter_mut().enumerate() {
-                            *yo = dot(xr, &self.w[o * n_in..(o + 1) * n_in]) + self.b[o];
+                            *yo = dot(xr, self.weight_row(o)) + self.b[o];
                         }
                     }
                 }
@@ -210,14 +230,28 @@ impl Linear {
                     }
                     if n_in >= n_out {
                         g.w.fill(0.0);
-                        for (o, gw) in g.w.chunks_exact_mut(n_in).enumerate() {
-                            fma_chain(&dy[o..], n_out, x, n_in, rows, gw);
-                        }
+                        let l = Chains {
+                            count: n_out,
+                            n: rows,
+                            width: n_in,
+                            a_step: 1,
+                            a_stride: n_out,
+                            m_stride: n_in,
+                            out_step: n_in,
+                        };
+                        fma_chains(k, &l, dy, x, &mut g.w);
                     } else {
                         g.scratch.fill(0.0);
-                        for (i, gt) in g.scratch.chunks_exact_mut(n_out).enumerate() {
-                            fma_chain(&x[i..], n_in, dy, n_out, rows, gt);
-                        }
+                        let l = Chains {
+                            count: n_in,
+                            n: rows,
+                            width: n_out,
+                            a_step: 1,
+                            a_stride: n_in,
+                            m_stride: n_out,
+                            out_step: n_out,
+                        };
+                        fma_chains(k, &l, x, dy, &mut g.scratch);
                         for o in 0..n_out {
                             for i in 0..n_in {
                                 g.w[o * n_in + i] = g.scratch[i * n_out + o];
@@ -227,13 +261,22 @@ impl Linear {
                 }
                 if let Some(dx) = dx {
                     let dx = &mut dx[..rows * n_in];
-                    for (dxr, dyr) in dx.chunks_exact_mut(n_in).zip(dy.chunks_exact(n_out)) {
-                        if is_wide(n_in) {
-                            dxr.fill(0.0);
-                            fma_chain(dyr, 1, &self.w, n_in, n_out, dxr);
-                        } else {
+                    if is_wide(n_in) {
+                        dx.fill(0.0);
+                        let l = Chains {
+                            count: rows,
+                            n: n_out,
+                            width: n_in,
+                            a_step: n_out,
+                            a_stride: 1,
+                            m_stride: n_in,
+                            out_step: n_in,
+                        };
+                        fma_chains(k, &l, dy, &self.w, dx);
+                    } else {
+                        for (dxr, dyr) in dx.chunks_exact_mut(n_in).zip(dy.chunks_exact(n_out)) {
                             for (i, dxi) in dxr.iter_mut().enumerate() {
-                                *dxi = dot(dyr, &self.wt[i * n_out..(i + 1) * n_out]);
+                                *dxi = dot(dyr, self.weight_column(i));
                             }
                         }
                     }

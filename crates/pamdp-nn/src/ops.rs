@@ -1,7 +1,9 @@
-//! The two loops every product is made of, each with a fixed accumulation order.
+//! The loops every product is made of, each with a fixed accumulation order.
 //!
 //! Call them inside [`crate::Kernel::run`]; they are `#[inline(always)]` so that the kernel
 //! path's instructions apply to them.
+
+use crate::kernel::{Kernel, KernelPath};
 
 /// The lanes of [`dot`]: 32 partial sums, four AVX2 registers, so that four independent chains
 /// of fused multiply-adds hide their latency.
@@ -26,14 +28,29 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     for (x, y) in a_tail.iter().zip(b_tail) {
         tail = x.mul_add(*y, tail);
     }
-    let mut width = LANES / 2;
-    while width > 0 {
-        for l in 0..width {
-            acc[l] += acc[l + width];
-        }
-        width /= 2;
+    reduce(acc, tail)
+}
+
+/// [`dot`]'s pairwise sum of its lanes plus its tail: lane `l` plus lane `l + 16`, then `+ 8`,
+/// `+ 4`, `+ 2`, `+ 1`, each level written out over fixed-size arrays so that the lanes stay in
+/// registers (a loop over a varying width keeps them in memory, and the dot's main loop with them).
+#[inline(always)]
+fn reduce(acc: [f32; LANES], tail: f32) -> f32 {
+    let h16 = halve::<32, 16>(&acc);
+    let h8 = halve::<16, 8>(&h16);
+    let h4 = halve::<8, 4>(&h8);
+    let h2 = halve::<4, 2>(&h4);
+    (h2[0] + h2[1]) + tail
+}
+
+/// `out_l = v_l + v_{l + H}` for `l < H` (`N = 2H`).
+#[inline(always)]
+fn halve<const N: usize, const H: usize>(v: &[f32; N]) -> [f32; H] {
+    let mut out = [0.0f32; H];
+    for l in 0..H {
+        out[l] = v[l] + v[l + H];
     }
-    acc[0] + tail
+    out
 }
 
 /// `y_i ← α·x_i + y_i` with one fused multiply-add per element. Panics if the lengths differ.
@@ -56,26 +73,64 @@ pub const BLOCK: usize = 64;
 /// the result is that of `n` [`axpy`]s whatever the blocking. Panics if a slice is too short.
 #[inline(always)]
 pub fn fma_chain(a: &[f32], a_stride: usize, m: &[f32], m_stride: usize, n: usize, out: &mut [f32]) {
+    chain_blocks(None, a, a_stride, m, m_stride, n, out, |_| {});
+}
+
+/// [`fma_chain`] with contiguous coefficients (`a_t = a[t]`) starting from `init` instead of
+/// `out`'s values (`out_j ← chain from init_j`), each finished block of outputs passed through
+/// `finish` (an element-wise map, e.g. an activation) before it is stored: one pass over `out`
+/// instead of a copy, the chain and the map. Panics if a slice is too short.
+#[inline(always)]
+pub fn fma_chain_from(
+    init: &[f32],
+    a: &[f32],
+    m: &[f32],
+    m_stride: usize,
+    n: usize,
+    out: &mut [f32],
+    finish: impl Fn(&mut [f32]),
+) {
+    chain_blocks(Some(init), a, 1, m, m_stride, n, out, finish);
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn chain_blocks(
+    init: Option<&[f32]>,
+    a: &[f32],
+    a_stride: usize,
+    m: &[f32],
+    m_stride: usize,
+    n: usize,
+    out: &mut [f32],
+    finish: impl Fn(&mut [f32]),
+) {
     let width = out.len();
     let mut j0 = 0;
     while j0 + BLOCK <= width {
-        chain_block::<BLOCK>(a, a_stride, m, m_stride, n, j0, out);
+        chain_block::<BLOCK>(init, a, a_stride, m, m_stride, n, j0, out, &finish);
         j0 += BLOCK;
     }
     if j0 + BLOCK / 2 <= width {
-        chain_block::<{ BLOCK / 2 }>(a, a_stride, m, m_stride, n, j0, out);
+        chain_block::<{ BLOCK / 2 }>(init, a, a_stride, m, m_stride, n, j0, out, &finish);
         j0 += BLOCK / 2;
     }
     if j0 < width {
         let tail = &mut out[j0..];
+        if let Some(init) = init {
+            tail.copy_from_slice(&init[j0..width]);
+        }
         for t in 0..n {
             axpy(a[t * a_stride], &m[t * m_stride + j0..t * m_stride + width], tail);
         }
+        finish(tail);
     }
 }
 
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn chain_block<const W: usize>(
+    init: Option<&[f32]>,
     a: &[f32],
     a_stride: usize,
     m: &[f32],
@@ -83,17 +138,122 @@ fn chain_block<const W: usize>(
     n: usize,
     j0: usize,
     out: &mut [f32],
+    finish: &impl Fn(&mut [f32]),
 ) {
-    let mut acc: [f32; W] = out[j0..j0 + W].try_into().expect("a block");
+    let start = init.unwrap_or(out);
+    let mut acc: [f32; W] = start[j0..j0 + W].try_into().expect("a block");
     for t in 0..n {
         let c = a[t * a_stride];
         let row: &[f32; W] = m[t * m_stride + j0..t * m_stride + j0 + W].try_into().expect("a block");
-        for j in 0..W {
-            acc[j] = c.mul_add(row[j], acc[j]);
-        }
+        fma_row(c, row, &mut acc);
     }
+    finish(&mut acc);
     out[j0..j0 + W].copy_from_slice(&acc);
 }
+
+/// Where the chains of [`fma_chains`] read and write: chain `c` (of `count`) computes
+/// `out[c·out_step + j] ← fma(a_{c,n−1}, M_{n−1,j}, … fma(a_{c,0}, M_{0,j}, out[c·out_step + j]))`
+/// for `j < width`, with `a_{c,t} = a[c·a_step + t·a_stride]` and `M_{t,j} = m[t·m_stride + j]`.
+#[derive(Debug, Clone, Copy)]
+pub struct Chains {
+    /// Number of chains.
+    pub count: usize,
+    /// Terms per chain (`t = 0 … n−1`).
+    pub n: usize,
+    /// Outputs per chain.
+    pub width: usize,
+    /// Distance in `a` between consecutive chains' first coefficients.
+    pub a_step: usize,
+    /// Distance in `a` between consecutive terms of one chain.
+    pub a_stride: usize,
+    /// Distance in `m` between consecutive terms' rows.
+    pub m_stride: usize,
+    /// Distance in `out` between consecutive chains' outputs.
+    pub out_step: usize,
+}
+
+/// Several [`fma_chain`]s over the same matrix `M` at once (layout in [`Chains`]), each with the
+/// bits of its own [`fma_chain`]: a tile of chains × outputs is kept in registers over the whole
+/// chain, so that every load of `M` serves several chains. The tile suits the path: 4 chains × 64
+/// outputs on [`crate::KernelPath::Avx512`] (sixteen 16-lane registers), 3 × 32 elsewhere
+/// (twelve 8-lane registers); leftover chains and outputs go through [`fma_chain`]. Panics if a
+/// slice is too short.
+#[inline(always)]
+pub fn fma_chains(kern: &Kernel, l: &Chains, a: &[f32], m: &[f32], out: &mut [f32]) {
+    if kern.path() == KernelPath::Avx512 {
+        tiled::<4, 64>(l, a, m, out);
+    } else {
+        tiled::<3, 32>(l, a, m, out);
+    }
+}
+
+/// The tiles of [`fma_chains`]: `R` chains (3 or 4) × `W` outputs at a time.
+#[inline(always)]
+fn tiled<const R: usize, const W: usize>(l: &Chains, a: &[f32], m: &[f32], out: &mut [f32]) {
+    let mut c0 = 0;
+    while c0 + R <= l.count {
+        let mut j0 = 0;
+        while j0 + W <= l.width {
+            if R == 4 {
+                tile4::<W>(l, c0, j0, a, m, out);
+            } else {
+                tile3::<W>(l, c0, j0, a, m, out);
+            }
+            j0 += W;
+        }
+        if j0 < l.width {
+            for c in c0..c0 + R {
+                chain_at(l, c, j0, a, m, out);
+            }
+        }
+        c0 += R;
+    }
+    for c in c0..l.count {
+        chain_at(l, c, 0, a, m, out);
+    }
+}
+
+/// Chain `c`'s outputs from `j0` on, by [`fma_chain`].
+#[inline(always)]
+fn chain_at(l: &Chains, c: usize, j0: usize, a: &[f32], m: &[f32], out: &mut [f32]) {
+    let o = c * l.out_step;
+    fma_chain(&a[c * l.a_step..], l.a_stride, &m[j0..], l.m_stride, l.n, &mut out[o + j0..o + l.width]);
+}
+
+/// `acc_j ← fma(c, row_j, acc_j)` for every `j`.
+#[inline(always)]
+fn fma_row<const W: usize>(c: f32, row: &[f32; W], acc: &mut [f32; W]) {
+    for j in 0..W {
+        acc[j] = c.mul_add(row[j], acc[j]);
+    }
+}
+
+/// A tile function of [`tiled`]: chains `c0 …` (one accumulator each, named) × outputs
+/// `j0 … j0 + W`, kept in registers over the whole chain. Written out per tile height so that
+/// every accumulator is a separate array the compiler keeps in registers.
+macro_rules! tile {
+    ($name:ident, $rows:literal, $($acc:ident = $r:literal),+) => {
+        #[inline(always)]
+        fn $name<const W: usize>(l: &Chains, c0: usize, j0: usize, a: &[f32], m: &[f32], out: &mut [f32]) {
+            $(
+                let o = (c0 + $r) * l.out_step + j0;
+                let mut $acc: [f32; W] = out[o..o + W].try_into().expect("a block");
+            )+
+            for t in 0..l.n {
+                let at = c0 * l.a_step + t * l.a_stride;
+                let row: &[f32; W] = m[t * l.m_stride + j0..t * l.m_stride + j0 + W].try_into().expect("a block");
+                $( fma_row(a[at + $r * l.a_step], row, &mut $acc); )+
+            }
+            $(
+                let o = (c0 + $r) * l.out_step + j0;
+                out[o..o + W].copy_from_slice(&$acc);
+            )+
+        }
+    };
+}
+
+tile!(tile3, 3, acc0 = 0, acc1 = 1, acc2 = 2);
+tile!(tile4, 4, acc0 = 0, acc1 = 1, acc2 = 2, acc3 = 3);
 
 #[cfg(test)]
 mod tests {
@@ -136,6 +296,45 @@ mod tests {
             let mut got = init.clone();
             fma_chain(&a, 2, &m, width + 1, n, &mut got);
             assert_eq!(got, want, "width {width}");
+        }
+    }
+
+    #[test]
+    fn fma_chain_from_starts_from_its_init_and_maps_each_block() {
+        for width in [3, 32, 45, 70, 130] {
+            let n = 4;
+            let a: Vec<f32> = (0..n).map(|i| 0.7 - i as f32 * 0.31).collect();
+            let m: Vec<f32> = (0..n * width).map(|i| ((i * 29) % 17) as f32 * 0.02 - 0.15).collect();
+            let init: Vec<f32> = (0..width).map(|j| j as f32 * 0.01 - 0.2).collect();
+            let mut want = init.clone();
+            fma_chain(&a, 1, &m, width, n, &mut want);
+            want.iter_mut().for_each(|v| *v = v.max(0.0));
+            let mut got = vec![f32::NAN; width];
+            fma_chain_from(&init, &a, &m, width, n, &mut got, |v| v.iter_mut().for_each(|x| *x = x.max(0.0)));
+            assert_eq!(got, want, "width {width}");
+        }
+    }
+
+    #[test]
+    fn fma_chains_equal_their_single_chains_on_every_path() {
+        let kernels: Vec<Kernel> =
+            KernelPath::ALL.into_iter().filter(|p| p.is_available()).map(|p| Kernel::new(p).unwrap()).collect();
+        for (count, width) in [(1, 3), (3, 32), (4, 64), (5, 70), (9, 130), (13, 256), (7, 17)] {
+            let n = 6;
+            let l = Chains { count, n, width, a_step: n + 1, a_stride: 1, m_stride: width + 3, out_step: width + 2 };
+            let a: Vec<f32> = (0..count * (n + 1)).map(|i| 0.4 - i as f32 * 0.013).collect();
+            let m: Vec<f32> = (0..n * (width + 3)).map(|i| ((i * 37) % 23) as f32 * 0.01 - 0.1).collect();
+            let init: Vec<f32> = (0..count * (width + 2)).map(|j| (j % 11) as f32 * 0.25).collect();
+            let mut want = init.clone();
+            for c in 0..count {
+                let o = c * l.out_step;
+                fma_chain(&a[c * l.a_step..], 1, &m, l.m_stride, n, &mut want[o..o + width]);
+            }
+            for kern in &kernels {
+                let mut got = init.clone();
+                kern.run(|| fma_chains(kern, &l, &a, &m, &mut got));
+                assert_eq!(got, want, "{count} chains × {width} on {}", kern.path());
+            }
         }
     }
 

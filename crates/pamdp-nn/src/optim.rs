@@ -150,11 +150,7 @@ pub fn soft_update(target: &mut Linear, online: &Linear, tau: f64) {
         "soft update of different shapes"
     );
     let (t, keep) = (tau as f32, (1.0 - tau) as f32);
-    target.modify(|w, b| {
-        for (x, &y) in w.iter_mut().zip(online.weight()).chain(b.iter_mut().zip(online.bias())) {
-            *x = t * y + keep * *x;
-        }
-    });
+    target.blend(online, |x, y| t * y + keep * x);
 }
 
 /// [`soft_update`] of every layer of an [`Mlp`].

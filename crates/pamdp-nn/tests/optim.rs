@@ -67,4 +67,10 @@ fn soft_update_mixes_in_float32_without_fusing() {
     assert_eq!(target.weight(), &[t * 1.0 + keep * 0.1, t * 2.0 + keep * 0.2]);
     assert_eq!(target.bias(), &[t * 3.0 + keep * 0.3, t * -4.0 + keep * 0.4]);
     assert_eq!(target.weight_column(0), target.weight(), "the transposed copy follows");
+
+    let online = Linear::from_parts(3, 2, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0], vec![0.5, -0.5]).unwrap();
+    let mut target = Linear::from_parts(3, 2, vec![0.7, -0.1, 0.3, 0.9, 0.2, -0.6], vec![0.3, 0.4]).unwrap();
+    soft_update(&mut target, &online, 0.25);
+    let resynced = Linear::from_parts(3, 2, target.weight().to_vec(), target.bias().to_vec()).unwrap();
+    assert_eq!(target.weight_t(), resynced.weight_t(), "the transposed copy is the transpose of the new weights");
 }
