@@ -1,7 +1,8 @@
 //! One learning update of every deep agent on both domains, at the built-in presets' sizes
 //! (`docs/deep-performance.md`): P-DQN, MP-DQN, SP-DQN and PA-DDPG × Platform and Goal; the
-//! greedy acting step of `platform-mpdqn`; and the MP-DQN Platform update on the portable
-//! kernel path (on x86-64 every fused multiply-add is then a software `fmaf`).
+//! greedy acting step of `platform-mpdqn`; and the MP-DQN updates on the other kernel paths this
+//! CPU runs (Platform and Goal; Platform only on the portable path, where on x86-64 every fused
+//! multiply-add is a software `fmaf`).
 //!
 //! The networks are the presets' own (a [`DeepLearner`]'s initial networks, so initialised as a
 //! run initialises them); the batch is sampled once, outside the timed loop, from a replay
@@ -281,8 +282,14 @@ fn updates(c: &mut Criterion) {
         bench_paddpg(c, &format!("{domain}-paddpg"), best);
     }
     bench_act(c);
-    let portable = Kernel::new(KernelPath::Portable).expect("the portable path always runs");
-    bench_pdqn(c, "platform-mpdqn", portable, "platform-mpdqn-portable");
+    for path in KernelPath::ALL.into_iter().filter(|&p| p != best.path() && p.is_available()) {
+        let kern = Kernel::new(path).expect("an available path");
+        for name in ["platform-mpdqn", "goal-mpdqn"] {
+            if path != KernelPath::Portable || name == "platform-mpdqn" {
+                bench_pdqn(c, name, kern, &format!("{name}-{path}"));
+            }
+        }
+    }
 }
 
 /// Prints the FLOPs of each update once (also criterion's throughput element count).
