@@ -5,8 +5,10 @@
 //! output k is used. Given the shape rule of `pamdp_nn::linear`, the first layer's
 //! pre-activation of a wide layer is the chain `b + Σ_{i<S} s_i·W_{:,i} + Σ_{j∈k} x_j·W_{:,S+j}`
 //! in input order (the masked zeros add exactly nothing), so the state part is computed once per
-//! sample and each pass adds its own parameters; the output layer computes only output k of
-//! pass k; and the backward pass skips the rows and columns whose upstream gradient is zero.
+//! sample and each pass adds its own parameters (the chain continued from the state part, then
+//! the activation, in one pass over the row); the output layer computes only output k of pass k
+//! (with one hidden layer, right after the row it reads); and the backward pass skips the rows
+//! and columns whose upstream gradient is zero.
 //! The outputs, `∂L/∂x` and every gradient but the first layer's equal the K-pass form's
 //! exactly (an exact zero may carry the other sign); the first layer's weight gradient sums the
 //! passes' pre-activation gradients before multiplying by the state (`Σ_b (Σ_k d_{kb})·s_b`

@@ -187,9 +187,10 @@ pub fn fma_chains(kern: &Kernel, l: &Chains, a: &[f32], m: &[f32], out: &mut [f3
     }
 }
 
-/// The tiles of [`fma_chains`]: `R` chains (3 or 4) × `W` outputs at a time.
+/// The tiles of [`fma_chains`]: `R` chains × `W` outputs at a time, `R` being 3 or 4.
 #[inline(always)]
 fn tiled<const R: usize, const W: usize>(l: &Chains, a: &[f32], m: &[f32], out: &mut [f32]) {
+    const { assert!(R == 3 || R == 4, "a tile is 3 or 4 chains high") };
     let mut c0 = 0;
     while c0 + R <= l.count {
         let mut j0 = 0;
@@ -232,7 +233,7 @@ fn fma_row<const W: usize>(c: f32, row: &[f32; W], acc: &mut [f32; W]) {
 /// `j0 … j0 + W`, kept in registers over the whole chain. Written out per tile height so that
 /// every accumulator is a separate array the compiler keeps in registers.
 macro_rules! tile {
-    ($name:ident, $rows:literal, $($acc:ident = $r:literal),+) => {
+    ($name:ident, $($acc:ident = $r:literal),+) => {
         #[inline(always)]
         fn $name<const W: usize>(l: &Chains, c0: usize, j0: usize, a: &[f32], m: &[f32], out: &mut [f32]) {
             $(
@@ -252,8 +253,8 @@ macro_rules! tile {
     };
 }
 
-tile!(tile3, 3, acc0 = 0, acc1 = 1, acc2 = 2);
-tile!(tile4, 4, acc0 = 0, acc1 = 1, acc2 = 2, acc3 = 3);
+tile!(tile3, acc0 = 0, acc1 = 1, acc2 = 2);
+tile!(tile4, acc0 = 0, acc1 = 1, acc2 = 2, acc3 = 3);
 
 #[cfg(test)]
 mod tests {
