@@ -282,8 +282,8 @@ fn updates(c: &mut Criterion) {
         bench_paddpg(c, &format!("{domain}-paddpg"), best);
     }
     bench_act(c);
-    for path in KernelPath::ALL.into_iter().filter(|&p| p != best.path() && p.is_available()) {
-        let kern = Kernel::new(path).expect("an available path");
+    for kern in Kernel::available().filter(|k| k.path() != best.path()) {
+        let path = kern.path();
         for name in ["platform-mpdqn", "goal-mpdqn"] {
             if path != KernelPath::Portable || name == "platform-mpdqn" {
                 bench_pdqn(c, name, kern, &format!("{name}-{path}"));

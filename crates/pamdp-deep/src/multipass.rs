@@ -89,7 +89,7 @@ pub(crate) fn forward(
         || {
             let base = &mut base[..rows * h1];
             base.chunks_exact_mut(h1).for_each(|row| row.copy_from_slice(first.bias()));
-            let l = Chains { count: rows, n: ns, width: h1, a_step: ns, a_stride: 1, m_stride: h1, out_step: h1 };
+            let l = Chains::rows(rows, ns, h1);
             fma_chains(kern, &l, s, wt, base);
             for k in 0..na {
                 let (lo, hi) = (offsets[k], offsets[k + 1]);
@@ -221,7 +221,7 @@ pub(crate) fn backward(
                     }
                 }
                 grad_t.fill(0.0);
-                let l = Chains { count: ns, n: rows, width: h1, a_step: 1, a_stride: ns, m_stride: h1, out_step: h1 };
+                let l = Chains::columns(ns, rows, ns, h1);
                 fma_chains(kern, &l, s, dsum, grad_t);
                 for k in 0..na {
                     for j in offsets[k]..offsets[k + 1] {

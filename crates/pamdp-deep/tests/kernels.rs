@@ -37,7 +37,7 @@ fn every_path_trains_to_the_same_bits() {
         };
         let portable = run(KernelPath::Portable);
         assert!(portable.1 > 16, "{name}: the run updated");
-        for path in KernelPath::ALL.into_iter().filter(|p| p.is_available() && *p != KernelPath::Portable) {
+        for path in Kernel::available().map(|k| k.path()).filter(|&p| p != KernelPath::Portable) {
             assert!(run(path) == portable, "{name}: {path} differs from portable");
         }
     }

@@ -120,6 +120,11 @@ impl Kernel {
         Token::of(path).map(|token| Kernel { path, token }).ok_or(KernelError::Unavailable(path))
     }
 
+    /// A kernel for every path this CPU runs, in the order of [`KernelPath::ALL`].
+    pub fn available() -> impl Iterator<Item = Kernel> {
+        KernelPath::ALL.into_iter().filter_map(|p| Kernel::new(p).ok())
+    }
+
     /// The kernel of [`KernelPath::best`].
     pub fn best() -> Kernel {
         Kernel::new(KernelPath::best()).unwrap_or(Kernel { path: KernelPath::Portable, token: Token::Portable })

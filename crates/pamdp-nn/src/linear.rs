@@ -183,15 +183,7 @@ impl Linear {
             || {
                 if is_wide(n_out) {
                     y.chunks_exact_mut(n_out).for_each(|yr| yr.copy_from_slice(&self.b));
-                    let l = Chains {
-                        count: rows,
-                        n: n_in,
-                        width: n_out,
-                        a_step: n_in,
-                        a_stride: 1,
-                        m_stride: n_out,
-                        out_step: n_out,
-                    };
+                    let l = Chains::rows(rows, n_in, n_out);
                     fma_chains(k, &l, x, &self.wt, y);
                 } else {
                     for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
@@ -230,27 +222,11 @@ impl Linear {
                     }
                     if n_in >= n_out {
                         g.w.fill(0.0);
-                        let l = Chains {
-                            count: n_out,
-                            n: rows,
-                            width: n_in,
-                            a_step: 1,
-                            a_stride: n_out,
-                            m_stride: n_in,
-                            out_step: n_in,
-                        };
+                        let l = Chains::columns(n_out, rows, n_out, n_in);
                         fma_chains(k, &l, dy, x, &mut g.w);
                     } else {
                         g.scratch.fill(0.0);
-                        let l = Chains {
-                            count: n_in,
-                            n: rows,
-                            width: n_out,
-                            a_step: 1,
-                            a_stride: n_in,
-                            m_stride: n_out,
-                            out_step: n_out,
-                        };
+                        let l = Chains::columns(n_in, rows, n_in, n_out);
                         fma_chains(k, &l, x, dy, &mut g.scratch);
                         for o in 0..n_out {
                             for i in 0..n_in {
@@ -263,15 +239,7 @@ impl Linear {
                     let dx = &mut dx[..rows * n_in];
                     if is_wide(n_in) {
                         dx.fill(0.0);
-                        let l = Chains {
-                            count: rows,
-                            n: n_out,
-                            width: n_in,
-                            a_step: n_out,
-                            a_stride: 1,
-                            m_stride: n_in,
-                            out_step: n_in,
-                        };
+                        let l = Chains::rows(rows, n_out, n_in);
                         fma_chains(k, &l, dy, &self.w, dx);
                     } else {
                         for (dxr, dyr) in dx.chunks_exact_mut(n_in).zip(dy.chunks_exact(n_out)) {

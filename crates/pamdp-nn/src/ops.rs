@@ -73,7 +73,7 @@ pub const BLOCK: usize = 64;
 /// the result is that of `n` [`axpy`]s whatever the blocking. Panics if a slice is too short.
 #[inline(always)]
 pub fn fma_chain(a: &[f32], a_stride: usize, m: &[f32], m_stride: usize, n: usize, out: &mut [f32]) {
-    chain_blocks(None, a, a_stride, m, m_stride, n, out, |_| {});
+    Chain { a, a_stride, m, m_stride, n }.run(None, out, |_| {});
 }
 
 /// [`fma_chain`] with contiguous coefficients (`a_t = a[t]`) starting from `init` instead of
@@ -90,65 +90,60 @@ pub fn fma_chain_from(
     out: &mut [f32],
     finish: impl Fn(&mut [f32]),
 ) {
-    chain_blocks(Some(init), a, 1, m, m_stride, n, out, finish);
+    Chain { a, a_stride: 1, m, m_stride, n }.run(Some(init), out, finish);
 }
 
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn chain_blocks(
-    init: Option<&[f32]>,
-    a: &[f32],
+/// The terms of one [`fma_chain`]: `a_t = a[t·a_stride]`, `M_{t,j} = m[t·m_stride + j]`, `t < n`.
+#[derive(Clone, Copy)]
+struct Chain<'a> {
+    a: &'a [f32],
     a_stride: usize,
-    m: &[f32],
+    m: &'a [f32],
     m_stride: usize,
     n: usize,
-    out: &mut [f32],
-    finish: impl Fn(&mut [f32]),
-) {
-    let width = out.len();
-    let mut j0 = 0;
-    while j0 + BLOCK <= width {
-        chain_block::<BLOCK>(init, a, a_stride, m, m_stride, n, j0, out, &finish);
-        j0 += BLOCK;
-    }
-    if j0 + BLOCK / 2 <= width {
-        chain_block::<{ BLOCK / 2 }>(init, a, a_stride, m, m_stride, n, j0, out, &finish);
-        j0 += BLOCK / 2;
-    }
-    if j0 < width {
-        let tail = &mut out[j0..];
-        if let Some(init) = init {
-            tail.copy_from_slice(&init[j0..width]);
-        }
-        for t in 0..n {
-            axpy(a[t * a_stride], &m[t * m_stride + j0..t * m_stride + width], tail);
-        }
-        finish(tail);
-    }
 }
 
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn chain_block<const W: usize>(
-    init: Option<&[f32]>,
-    a: &[f32],
-    a_stride: usize,
-    m: &[f32],
-    m_stride: usize,
-    n: usize,
-    j0: usize,
-    out: &mut [f32],
-    finish: &impl Fn(&mut [f32]),
-) {
-    let start = init.unwrap_or(out);
-    let mut acc: [f32; W] = start[j0..j0 + W].try_into().expect("a block");
-    for t in 0..n {
-        let c = a[t * a_stride];
-        let row: &[f32; W] = m[t * m_stride + j0..t * m_stride + j0 + W].try_into().expect("a block");
-        fma_row(c, row, &mut acc);
+impl Chain<'_> {
+    /// Every output of `out` in blocks of [`BLOCK`], then 32, then one by one, each started from
+    /// `init` (or `out` itself) and passed through `finish` before it is stored.
+    #[inline(always)]
+    fn run(&self, init: Option<&[f32]>, out: &mut [f32], finish: impl Fn(&mut [f32])) {
+        let width = out.len();
+        let mut j0 = 0;
+        while j0 + BLOCK <= width {
+            self.block::<BLOCK>(init, j0, out, &finish);
+            j0 += BLOCK;
+        }
+        if j0 + BLOCK / 2 <= width {
+            self.block::<{ BLOCK / 2 }>(init, j0, out, &finish);
+            j0 += BLOCK / 2;
+        }
+        if j0 < width {
+            let tail = &mut out[j0..];
+            if let Some(init) = init {
+                tail.copy_from_slice(&init[j0..width]);
+            }
+            for t in 0..self.n {
+                axpy(self.a[t * self.a_stride], &self.m[t * self.m_stride + j0..t * self.m_stride + width], tail);
+            }
+            finish(tail);
+        }
     }
-    finish(&mut acc);
-    out[j0..j0 + W].copy_from_slice(&acc);
+
+    /// Outputs `j0 … j0 + W`, kept in registers over the whole chain.
+    #[inline(always)]
+    fn block<const W: usize>(&self, init: Option<&[f32]>, j0: usize, out: &mut [f32], finish: &impl Fn(&mut [f32])) {
+        let start = init.unwrap_or(out);
+        let mut acc: [f32; W] = start[j0..j0 + W].try_into().expect("a block");
+        for t in 0..self.n {
+            let c = self.a[t * self.a_stride];
+            let row: &[f32; W] =
+                self.m[t * self.m_stride + j0..t * self.m_stride + j0 + W].try_into().expect("a block");
+            fma_row(c, row, &mut acc);
+        }
+        finish(&mut acc);
+        out[j0..j0 + W].copy_from_slice(&acc);
+    }
 }
 
 /// Where the chains of [`fma_chains`] read and write: chain `c` (of `count`) computes
@@ -170,6 +165,22 @@ pub struct Chains {
     pub m_stride: usize,
     /// Distance in `out` between consecutive chains' outputs.
     pub out_step: usize,
+}
+
+impl Chains {
+    /// Row times matrix, `count` times: chain `c` takes row `c` of `a` (`[count, n]`) times
+    /// `M` (`[n, width]`) into row `c` of `out` (`[count, width]`) — a forward pass or an input
+    /// gradient over a batch of rows.
+    pub fn rows(count: usize, n: usize, width: usize) -> Chains {
+        Chains { count, n, width, a_step: n, a_stride: 1, m_stride: width, out_step: width }
+    }
+
+    /// Column times matrix, `count` times: chain `c` takes column `c` of `a` (`[n, a_width]`,
+    /// summed over its `n` rows) times `M` (`[n, width]`) into row `c` of `out`
+    /// (`[count, width]`) — a weight gradient summed over a batch.
+    pub fn columns(count: usize, n: usize, a_width: usize, width: usize) -> Chains {
+        Chains { count, n, width, a_step: 1, a_stride: a_width, m_stride: width, out_step: width }
+    }
 }
 
 /// Several [`fma_chain`]s over the same matrix `M` at once (layout in [`Chains`]), each with the
@@ -318,8 +329,7 @@ mod tests {
 
     #[test]
     fn fma_chains_equal_their_single_chains_on_every_path() {
-        let kernels: Vec<Kernel> =
-            KernelPath::ALL.into_iter().filter(|p| p.is_available()).map(|p| Kernel::new(p).unwrap()).collect();
+        let kernels: Vec<Kernel> = Kernel::available().collect();
         for (count, width) in [(1, 3), (3, 32), (4, 64), (5, 70), (9, 130), (13, 256), (7, 17)] {
             let n = 6;
             let l = Chains { count, n, width, a_step: n + 1, a_stride: 1, m_stride: width + 3, out_step: width + 2 };

@@ -131,8 +131,7 @@ fn a_single_layer() {
 
 #[test]
 fn every_kernel_path_gives_the_same_bits() {
-    let available: Vec<Kernel> =
-        KernelPath::ALL.into_iter().filter(|p| p.is_available()).map(|p| Kernel::new(p).unwrap()).collect();
+    let available: Vec<Kernel> = Kernel::available().collect();
     let mut rng = Rng::seed_from_u64(9);
     let mlp = random_mlp(&[21, 64, 3], Activation::Relu, &mut rng);
     let u = Uniform::new(-1.0f32, 1.0).unwrap();

@@ -204,20 +204,23 @@ fn describe(v: &Value) -> String {
     }
 }
 
-/// Equal bit for bit, element by element.
+/// Equal bit for bit, element by element (`bits` widens an element's bit pattern).
 #[track_caller]
-pub fn assert_bits_f64(mine: &[f64], reference: &[f64], what: &str) {
+fn assert_bits<T: Copy + std::fmt::LowerExp>(mine: &[T], reference: &[T], what: &str, bits: impl Fn(T) -> u64) {
     assert_eq!(mine.len(), reference.len(), "{what}: length");
-    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
-        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
+    for (i, (&m, &r)) in mine.iter().zip(reference).enumerate() {
+        assert_eq!(bits(m), bits(r), "{what}[{i}]: mine {m:e}, reference {r:e}");
     }
 }
 
 /// Equal bit for bit, element by element.
 #[track_caller]
+pub fn assert_bits_f64(mine: &[f64], reference: &[f64], what: &str) {
+    assert_bits(mine, reference, what, f64::to_bits);
+}
+
+/// Equal bit for bit, element by element.
+#[track_caller]
 pub fn assert_bits_f32(mine: &[f32], reference: &[f32], what: &str) {
-    assert_eq!(mine.len(), reference.len(), "{what}: length");
-    for (i, (m, r)) in mine.iter().zip(reference).enumerate() {
-        assert_eq!(m.to_bits(), r.to_bits(), "{what}[{i}]: mine {m:e}, reference {r:e}");
-    }
+    assert_bits(mine, reference, what, |x: f32| u64::from(x.to_bits()));
 }
