@@ -1,6 +1,6 @@
 //! Backward passes against central finite differences of an independent float64 forward pass.
 
-use pamdp_nn::{Activation, Init, Kernel, KernelPath, Mlp, MlpGrad};
+use pamdp_nn::{Activation, Init, Kernel, Mlp, MlpGrad};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus as Rng;
 use rand_distr::{Distribution, Uniform};
