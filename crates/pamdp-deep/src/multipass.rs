@@ -15,7 +15,7 @@
 //! instead of `Σ_k Σ_b d_{kb}·s_b`), so it agrees within float32 rounding (tested).
 
 use pamdp_nn::linear::is_wide;
-use pamdp_nn::ops::{Chains, dot, fma_chain, fma_chain_from, fma_chains};
+use pamdp_nn::ops::{Chains, Start, dot, fma_chain, fma_chain_from, fma_chains, serial_dots};
 use pamdp_nn::{Kernel, Mlp, MlpGrad};
 
 /// Whether the cheaper form applies: at least one hidden layer, the first one wide, and a
@@ -28,6 +28,9 @@ pub(crate) fn applies(net: &Mlp) -> bool {
 #[derive(Debug, Clone)]
 pub(crate) struct MultiPassWork {
     rows: usize,
+    /// Whether the last forward made every pass, or only pass `taken[b]` of sample b.
+    every_pass: bool,
+    taken: Vec<usize>,
     /// The first layer's state part `b + Σ_{i<S} s_i·W_{:,i}`, `[B, H₁]`.
     base: Vec<f32>,
     /// The states and parameters of the batch, `[B, S]` and `[B, P]`.
@@ -49,6 +52,8 @@ impl MultiPassWork {
         let hidden = &net.layers[..net.layers.len() - 1];
         MultiPassWork {
             rows: 0,
+            every_pass: true,
+            taken: vec![0; capacity],
             base: vec![0.0; capacity * net.layers[0].outputs()],
             s: vec![0.0; capacity * net.inputs()],
             x: vec![0.0; capacity * net.inputs()],
@@ -60,7 +65,10 @@ impl MultiPassWork {
     }
 }
 
-/// `Q(s_b, x_b)` into `q` (`[rows, K]`).
+/// `Q(s_b, x_b)` into `q` (`[rows, K]`); given `taken`, only pass `taken[b]` of sample b and
+/// `q[b·K + taken[b]]` (the others are left as they are) when the network has one hidden layer
+/// (every pass otherwise). The activations of a pass not made are zero, so that the backward
+/// pass reads no stale values; it must then be given a zero `∂L/∂Q` there.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn forward(
     kern: &Kernel,
@@ -69,6 +77,7 @@ pub(crate) fn forward(
     offsets: &[usize],
     s: &[f32],
     x: &[f32],
+    taken: Option<&[usize]>,
     rows: usize,
     w: &mut MultiPassWork,
     q: &mut [f32],
@@ -83,20 +92,30 @@ pub(crate) fn forward(
     w.rows = rows;
     w.s[..rows * ns].copy_from_slice(&s[..rows * ns]);
     w.x[..rows * np].copy_from_slice(&x[..rows * np]);
-    let MultiPassWork { base, h, .. } = w;
+    let taken = taken.filter(|_| last == 1);
+    w.every_pass = taken.is_none();
+    if let Some(t) = taken {
+        assert!(t.len() >= rows && t[..rows].iter().all(|&k| k < na), "a taken action out of range");
+        w.taken[..rows].copy_from_slice(&t[..rows]);
+    }
+    let MultiPassWork { base, h, every_pass, taken, .. } = w;
+    let made = |k: usize, b: usize| *every_pass || taken[b] == k;
     kern.run(
         #[inline(always)]
         || {
             let base = &mut base[..rows * h1];
-            base.chunks_exact_mut(h1).for_each(|row| row.copy_from_slice(first.bias()));
             let l = Chains::rows(rows, ns, h1);
-            fma_chains(kern, &l, s, wt, base);
+            fma_chains(kern, &l, Start::Row(first.bias()), s, wt, base);
             for k in 0..na {
                 let (lo, hi) = (offsets[k], offsets[k + 1]);
                 let wk = output.weight_row(k);
                 for b in 0..rows {
                     let r = k * rows + b;
                     let h_r = &mut h[0][r * h1..(r + 1) * h1];
+                    if !made(k, b) {
+                        h_r.fill(0.0);
+                        continue;
+                    }
                     let base_b = &base[b * h1..(b + 1) * h1];
                     fma_chain_from(base_b, &x[b * np + lo..], &wt[(ns + lo) * h1..], h1, hi - lo, h_r, |v| {
                         act.apply(v)
@@ -158,7 +177,8 @@ pub(crate) fn backward(
     let output = &net.layers[last];
     let hl = output.inputs();
     let act = net.activation;
-    let MultiPassWork { s, x, h, dh, dsum, grad_t, .. } = w;
+    let MultiPassWork { s, x, h, dh, dsum, grad_t, every_pass, taken, .. } = w;
+    let made = |k: usize, b: usize| *every_pass || taken[b] == k;
     kern.run(
         #[inline(always)]
         || {
@@ -168,6 +188,11 @@ pub(crate) fn backward(
                     let r = k * rows + b;
                     let d = dq[b * na + k];
                     let out = &mut dh[last - 1][r * hl..(r + 1) * hl];
+                    if !made(k, b) {
+                        assert!(d == 0.0, "a gradient on the output of a pass not made");
+                        out.fill(0.0);
+                        continue;
+                    }
                     for (o, &wi) in out.iter_mut().zip(wk) {
                         *o = d * wi;
                     }
@@ -220,9 +245,9 @@ pub(crate) fn backward(
                         *gb += d;
                     }
                 }
-                grad_t.fill(0.0);
+                grad_t[ns * h1..].fill(0.0);
                 let l = Chains::columns(ns, rows, ns, h1);
-                fma_chains(kern, &l, s, dsum, grad_t);
+                fma_chains(kern, &l, Start::Zero, s, dsum, grad_t);
                 for k in 0..na {
                     for j in offsets[k]..offsets[k + 1] {
                         let i = ns + j;
@@ -244,21 +269,14 @@ pub(crate) fn backward(
             || {
                 for k in 0..na {
                     let (lo, hi) = (offsets[k], offsets[k + 1]);
-                    for b in 0..rows {
-                        let r = k * rows + b;
-                        let d = &dpre[r * h1..(r + 1) * h1];
-                        let dxb = &mut dx[b * np + lo..b * np + hi];
+                    let d = &dpre[k * rows * h1..(k + 1) * rows * h1];
+                    for j in lo..hi {
+                        let column = first.weight_column(ns + j);
                         if is_wide(n_in) {
-                            for (j, dxj) in (lo..hi).zip(dxb) {
-                                let i = ns + j;
-                                *dxj = d
-                                    .iter()
-                                    .enumerate()
-                                    .fold(0.0f32, |acc, (o, &dv)| dv.mul_add(first.weight()[o * n_in + i], acc));
-                            }
+                            serial_dots(d, h1, column, h1, rows, &mut dx[j..], np);
                         } else {
-                            for (j, dxj) in (lo..hi).zip(dxb) {
-                                *dxj = dot(d, first.weight_column(ns + j));
+                            for b in 0..rows {
+                                dx[b * np + j] = dot(&d[b * h1..(b + 1) * h1], column);
                             }
                         }
                     }

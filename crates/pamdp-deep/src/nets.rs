@@ -43,6 +43,8 @@ pub struct QWork {
     caches: Vec<MlpCache>,
     d_out: Vec<f32>,
     d_in: Vec<f32>,
+    /// `Q(s_b, x_b)` of every action, `[capacity, K]`, for [`QNet::forward_taken`].
+    q_all: Vec<f32>,
     cheap: Option<MultiPassWork>,
 }
 
@@ -90,6 +92,7 @@ impl QNet {
             caches: self.nets.iter().map(|n| n.cache(pass_rows)).collect(),
             d_out: vec![0.0; pass_rows * self.num_actions()],
             d_in: vec![0.0; pass_rows * widest],
+            q_all: vec![0.0; capacity * self.num_actions()],
             cheap: None,
         }
     }
@@ -118,7 +121,7 @@ impl QNet {
             }
             QArch::MultiPass if w.cheap.is_some() => {
                 let cheap = w.cheap.as_mut().expect("checked");
-                multipass::forward(kern, &self.nets[0], ns, &self.offsets, s, x, rows, cheap, q);
+                multipass::forward(kern, &self.nets[0], ns, &self.offsets, s, x, None, rows, cheap, q);
             }
             QArch::MultiPass => {
                 let width = ns + np;
@@ -156,7 +159,40 @@ impl QNet {
         }
     }
 
-    /// The backward pass of the last [`QNet::forward`], given `dq = ∂L/∂Q` (`[rows, K]`): the
+    /// `Q(s_b, x_b)_{a_b}` into `q` (`[rows]`), `a_b = taken[b]`: the outputs the Q-step's loss
+    /// reads. MP-DQN's cheaper form makes only pass `a_b` of sample b; the other architectures
+    /// compute every output. The backward pass that follows must be given a `∂L/∂Q` that is zero
+    /// outside the taken outputs. Panics if a taken action is out of range.
+    #[allow(clippy::too_many_arguments)]
+    pub fn forward_taken(
+        &self,
+        kern: &Kernel,
+        s: &[f32],
+        x: &[f32],
+        taken: &[usize],
+        rows: usize,
+        w: &mut QWork,
+        q: &mut [f32],
+    ) {
+        let (ns, na) = (self.state_dim, self.num_actions());
+        let mut q_all = std::mem::take(&mut w.q_all);
+        match w.cheap.as_mut() {
+            Some(cheap) if self.arch == QArch::MultiPass => {
+                assert!(rows <= w.capacity, "{rows} rows exceed the work buffers' {}", w.capacity);
+                w.rows = rows;
+                let t = Some(&taken[..rows]);
+                multipass::forward(kern, &self.nets[0], ns, &self.offsets, s, x, t, rows, cheap, &mut q_all);
+            }
+            _ => self.forward(kern, s, x, rows, w, &mut q_all),
+        }
+        for (b, (qb, &k)) in q[..rows].iter_mut().zip(taken).enumerate() {
+            assert!(k < na, "action {k} of {na}");
+            *qb = q_all[b * na + k];
+        }
+        w.q_all = q_all;
+    }
+
+    /// The backward pass of the last [`QNet::forward`] or [`QNet::forward_taken`], given `dq = ∂L/∂Q` (`[rows, K]`): the
     /// weight gradients into `grads` (one per network) and `∂L/∂x` into `dx` (`[rows, P]`), each
     /// when given.
     pub fn backward(

@@ -89,6 +89,8 @@ pub struct PdqnUpdate {
     q_next: Vec<f32>,
     targets: Vec<f32>,
     predicted: Vec<f32>,
+    /// The stored action `k_b` of every row.
+    taken: Vec<usize>,
     q_all: Vec<f32>,
     dq: Vec<f32>,
     params: Vec<f32>,
@@ -114,6 +116,7 @@ impl PdqnUpdate {
             q_next: vec![0.0; rows * na],
             targets: vec![0.0; rows],
             predicted: vec![0.0; rows],
+            taken: vec![0; rows],
             q_all: vec![0.0; rows * na],
             dq: vec![0.0; rows * na],
             params: vec![0.0; rows * np],
@@ -196,16 +199,17 @@ impl PdqnUpdate {
         for b in 0..rows {
             self.params[b * np..(b + 1) * np].copy_from_slice(&actions[b * width + 1..(b + 1) * width]);
         }
+        for (b, t) in self.taken[..rows].iter_mut().enumerate() {
+            *t = action_of(b);
+        }
         let states = batch.states();
-        nets.q.forward(kern, states, &self.params, rows, &mut self.q_work, &mut self.q_all);
+        nets.q.forward_taken(kern, states, &self.params, &self.taken, rows, &mut self.q_work, &mut self.predicted);
         let mut loss = 0.0f32;
         let scale = 2.0 / rows as f32;
         self.dq[..rows * na].fill(0.0);
         for b in 0..rows {
-            let k = action_of(b);
-            let q = self.q_all[b * na + k];
-            self.predicted[b] = q;
-            let e = q - self.targets[b];
+            let k = self.taken[b];
+            let e = self.predicted[b] - self.targets[b];
             loss += e * e;
             self.dq[b * na + k] = scale * e;
         }

@@ -4,7 +4,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ShapeError;
 use crate::kernel::Kernel;
-use crate::ops::{Chains, dot, fma_chains};
+use crate::ops::{Chains, Start, dot, fma_chains};
+
+/// The side of the square blocks in which [`Linear`] transposes its weights.
+const SYNC_BLOCK: usize = 16;
 
 /// The shape rule of every product: a result row at least [`WIDE`] wide is computed as fused
 /// multiply-add chains in order over the summed index ([`crate::ops::fma_chain`], several rows
@@ -79,9 +82,13 @@ impl LinearGrad {
         [sum_sq(&self.w), sum_sq(&self.b)]
     }
 
-    /// Multiplies both tensors by `c`.
+    /// Multiplies both tensors by `c` (nothing to do when `c` is 1: `x·1 = x`).
     pub fn scale(&mut self, c: f32) {
-        self.w.iter_mut().chain(self.b.iter_mut()).for_each(|g| *g *= c);
+        if c != 1.0 {
+            for t in [&mut self.w, &mut self.b] {
+                t.iter_mut().for_each(|g| *g *= c);
+            }
+        }
     }
 }
 
@@ -160,16 +167,25 @@ impl Linear {
     /// transposed again. Panics if the shapes differ.
     pub fn blend(&mut self, other: &Linear, f: impl Fn(f32, f32) -> f32) {
         assert_eq!((self.inputs, self.outputs), (other.inputs, other.outputs), "blend of different shapes");
-        let pairs = self.w.iter_mut().zip(&other.w).chain(self.b.iter_mut().zip(&other.b));
-        for (x, &y) in pairs.chain(self.wt.iter_mut().zip(&other.wt)) {
-            *x = f(*x, y);
+        for (mine, theirs) in [(&mut self.w, &other.w), (&mut self.b, &other.b), (&mut self.wt, &other.wt)] {
+            for (x, &y) in mine.iter_mut().zip(theirs) {
+                *x = f(*x, y);
+            }
         }
     }
 
+    /// `Wᵀ ← W`, in square blocks of [`SYNC_BLOCK`] so that the strided side touches few cache
+    /// lines at a time (an element-by-element transpose of a 256 × 128 layer was most of an Adam
+    /// step).
     fn sync(&mut self) {
-        for o in 0..self.outputs {
-            for i in 0..self.inputs {
-                self.wt[i * self.outputs + o] = self.w[o * self.inputs + i];
+        let (n_in, n_out) = (self.inputs, self.outputs);
+        for o0 in (0..n_out).step_by(SYNC_BLOCK) {
+            for i0 in (0..n_in).step_by(SYNC_BLOCK) {
+                for o in o0..(o0 + SYNC_BLOCK).min(n_out) {
+                    for i in i0..(i0 + SYNC_BLOCK).min(n_in) {
+                        self.wt[i * n_out + o] = self.w[o * n_in + i];
+                    }
+                }
             }
         }
     }
@@ -182,9 +198,8 @@ impl Linear {
             #[inline(always)]
             || {
                 if is_wide(n_out) {
-                    y.chunks_exact_mut(n_out).for_each(|yr| yr.copy_from_slice(&self.b));
                     let l = Chains::rows(rows, n_in, n_out);
-                    fma_chains(k, &l, x, &self.wt, y);
+                    fma_chains(k, &l, Start::Row(&self.b), x, &self.wt, y);
                 } else {
                     for (xr, yr) in x.chunks_exact(n_in).zip(y.chunks_exact_mut(n_out)) {
                         for (o, yo) in yr.iter_mut().enumerate() {
@@ -221,13 +236,11 @@ impl Linear {
                         }
                     }
                     if n_in >= n_out {
-                        g.w.fill(0.0);
                         let l = Chains::columns(n_out, rows, n_out, n_in);
-                        fma_chains(k, &l, dy, x, &mut g.w);
+                        fma_chains(k, &l, Start::Zero, dy, x, &mut g.w);
                     } else {
-                        g.scratch.fill(0.0);
                         let l = Chains::columns(n_in, rows, n_in, n_out);
-                        fma_chains(k, &l, x, dy, &mut g.scratch);
+                        fma_chains(k, &l, Start::Zero, x, dy, &mut g.scratch);
                         for o in 0..n_out {
                             for i in 0..n_in {
                                 g.w[o * n_in + i] = g.scratch[i * n_out + o];
@@ -238,9 +251,8 @@ impl Linear {
                 if let Some(dx) = dx {
                     let dx = &mut dx[..rows * n_in];
                     if is_wide(n_in) {
-                        dx.fill(0.0);
                         let l = Chains::rows(rows, n_out, n_in);
-                        fma_chains(k, &l, dy, &self.w, dx);
+                        fma_chains(k, &l, Start::Zero, dy, &self.w, dx);
                     } else {
                         for (dxr, dyr) in dx.chunks_exact_mut(n_in).zip(dy.chunks_exact(n_out)) {
                             for (i, dxi) in dxr.iter_mut().enumerate() {

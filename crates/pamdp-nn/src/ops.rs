@@ -62,6 +62,37 @@ pub fn axpy(alpha: f32, x: &[f32], y: &mut [f32]) {
     }
 }
 
+/// Chains of [`serial_dots`] interleaved: enough independent fused multiply-adds in flight to
+/// hide their latency.
+const SERIAL_GROUP: usize = 8;
+
+/// `out[t·out_stride] = fma(a_{t,n−1}, c_{n−1}, … fma(a_{t,0}, c_0, 0))` for `t < count`, with
+/// `a_{t,i} = a[t·a_step + i]`: single outputs of a wide product (the chain over `i` in order
+/// that [`fma_chain`] makes for each output), [`SERIAL_GROUP`] chains at a time so that they
+/// overlap instead of waiting on each other. Panics if a slice is too short.
+#[inline(always)]
+pub fn serial_dots(a: &[f32], a_step: usize, c: &[f32], n: usize, count: usize, out: &mut [f32], out_stride: usize) {
+    let c = &c[..n];
+    let row = |t: usize| &a[t * a_step..t * a_step + n];
+    let mut t0 = 0;
+    while t0 + SERIAL_GROUP <= count {
+        let rows: [&[f32]; SERIAL_GROUP] = std::array::from_fn(|g| row(t0 + g));
+        let mut acc = [0.0f32; SERIAL_GROUP];
+        for (i, &ci) in c.iter().enumerate() {
+            for g in 0..SERIAL_GROUP {
+                acc[g] = rows[g][i].mul_add(ci, acc[g]);
+            }
+        }
+        for (g, v) in acc.into_iter().enumerate() {
+            out[(t0 + g) * out_stride] = v;
+        }
+        t0 += SERIAL_GROUP;
+    }
+    for t in t0..count {
+        out[t * out_stride] = row(t).iter().zip(c).fold(0.0f32, |acc, (&x, &ci)| x.mul_add(ci, acc));
+    }
+}
+
 /// Outputs accumulated at once by [`fma_chain`]: eight AVX2 registers, enough independent
 /// chains to keep both fused multiply-add units busy.
 pub const BLOCK: usize = 64;
@@ -183,53 +214,87 @@ impl Chains {
     }
 }
 
-/// Several [`fma_chain`]s over the same matrix `M` at once (layout in [`Chains`]), each with the
-/// bits of its own [`fma_chain`]: a tile of chains × outputs is kept in registers over the whole
-/// chain, so that every load of `M` serves several chains. The tile suits the path: 4 chains × 64
-/// outputs on [`crate::KernelPath::Avx512`] (sixteen 16-lane registers), 3 × 32 elsewhere
-/// (twelve 8-lane registers); leftover chains and outputs go through [`fma_chain`]. Panics if a
-/// slice is too short.
+/// Where every chain of [`fma_chains`] starts.
+#[derive(Debug, Clone, Copy)]
+pub enum Start<'a> {
+    /// From `out`'s current values (accumulate into them).
+    Out,
+    /// From zero.
+    Zero,
+    /// From `row[j]` for output `j`, the same row for every chain (a bias): no copy of it into
+    /// `out` beforehand.
+    Row(&'a [f32]),
+}
+
+impl Start<'_> {
+    /// The starting values of outputs `j0 … j0 + W` of the chain writing `out[o …]`.
+    #[inline(always)]
+    fn block<const W: usize>(self, out: &[f32], o: usize, j0: usize) -> [f32; W] {
+        match self {
+            Start::Out => out[o..o + W].try_into().expect("a block"),
+            Start::Zero => [0.0; W],
+            Start::Row(row) => row[j0..j0 + W].try_into().expect("a block"),
+        }
+    }
+}
+
+/// Several [`fma_chain`]s over the same matrix `M` at once (layout in [`Chains`]), each started
+/// as `start` says and with the bits of its own [`fma_chain`] from those values: a tile of
+/// chains × outputs is kept in registers over the whole chain, so that every load of `M` serves
+/// several chains. The tile suits the path: 4 chains × 64 outputs on
+/// [`crate::KernelPath::Avx512`] (sixteen 16-lane registers), 3 × 32 elsewhere (twelve 8-lane
+/// registers); leftover chains and outputs go through [`fma_chain`]. Panics if a slice is too
+/// short.
 #[inline(always)]
-pub fn fma_chains(kern: &Kernel, l: &Chains, a: &[f32], m: &[f32], out: &mut [f32]) {
+pub fn fma_chains(kern: &Kernel, l: &Chains, start: Start, a: &[f32], m: &[f32], out: &mut [f32]) {
     if kern.path() == KernelPath::Avx512 {
-        tiled::<4, 64>(l, a, m, out);
+        tiled::<4, 64>(l, start, a, m, out);
     } else {
-        tiled::<3, 32>(l, a, m, out);
+        tiled::<3, 32>(l, start, a, m, out);
     }
 }
 
 /// The tiles of [`fma_chains`]: `R` chains × `W` outputs at a time, `R` being 3 or 4.
 #[inline(always)]
-fn tiled<const R: usize, const W: usize>(l: &Chains, a: &[f32], m: &[f32], out: &mut [f32]) {
+fn tiled<const R: usize, const W: usize>(l: &Chains, start: Start, a: &[f32], m: &[f32], out: &mut [f32]) {
     const { assert!(R == 3 || R == 4, "a tile is 3 or 4 chains high") };
     let mut c0 = 0;
     while c0 + R <= l.count {
         let mut j0 = 0;
         while j0 + W <= l.width {
             if R == 4 {
-                tile4::<W>(l, c0, j0, a, m, out);
+                tile4::<W>(l, start, c0, j0, a, m, out);
             } else {
-                tile3::<W>(l, c0, j0, a, m, out);
+                tile3::<W>(l, start, c0, j0, a, m, out);
             }
             j0 += W;
         }
         if j0 < l.width {
             for c in c0..c0 + R {
-                chain_at(l, c, j0, a, m, out);
+                chain_at(l, start, c, j0, a, m, out);
             }
         }
         c0 += R;
     }
     for c in c0..l.count {
-        chain_at(l, c, 0, a, m, out);
+        chain_at(l, start, c, 0, a, m, out);
     }
 }
 
 /// Chain `c`'s outputs from `j0` on, by [`fma_chain`].
 #[inline(always)]
-fn chain_at(l: &Chains, c: usize, j0: usize, a: &[f32], m: &[f32], out: &mut [f32]) {
+fn chain_at(l: &Chains, start: Start, c: usize, j0: usize, a: &[f32], m: &[f32], out: &mut [f32]) {
     let o = c * l.out_step;
-    fma_chain(&a[c * l.a_step..], l.a_stride, &m[j0..], l.m_stride, l.n, &mut out[o + j0..o + l.width]);
+    let chain = Chain { a: &a[c * l.a_step..], a_stride: l.a_stride, m: &m[j0..], m_stride: l.m_stride, n: l.n };
+    let out = &mut out[o + j0..o + l.width];
+    match start {
+        Start::Out => chain.run(None, out, |_| {}),
+        Start::Zero => {
+            out.fill(0.0);
+            chain.run(None, out, |_| {});
+        }
+        Start::Row(row) => chain.run(Some(&row[j0..l.width]), out, |_| {}),
+    }
 }
 
 /// `acc_j ← fma(c, row_j, acc_j)` for every `j`.
@@ -246,11 +311,16 @@ fn fma_row<const W: usize>(c: f32, row: &[f32; W], acc: &mut [f32; W]) {
 macro_rules! tile {
     ($name:ident, $($acc:ident = $r:literal),+) => {
         #[inline(always)]
-        fn $name<const W: usize>(l: &Chains, c0: usize, j0: usize, a: &[f32], m: &[f32], out: &mut [f32]) {
-            $(
-                let o = (c0 + $r) * l.out_step + j0;
-                let mut $acc: [f32; W] = out[o..o + W].try_into().expect("a block");
-            )+
+        fn $name<const W: usize>(
+            l: &Chains,
+            start: Start,
+            c0: usize,
+            j0: usize,
+            a: &[f32],
+            m: &[f32],
+            out: &mut [f32],
+        ) {
+            $( let mut $acc: [f32; W] = start.block(out, (c0 + $r) * l.out_step + j0, j0); )+
             for t in 0..l.n {
                 let at = c0 * l.a_step + t * l.a_stride;
                 let row: &[f32; W] = m[t * l.m_stride + j0..t * l.m_stride + j0 + W].try_into().expect("a block");
@@ -328,7 +398,7 @@ mod tests {
     }
 
     #[test]
-    fn fma_chains_equal_their_single_chains_on_every_path() {
+    fn fma_chains_equal_their_single_chains_from_every_start_on_every_path() {
         let kernels: Vec<Kernel> = Kernel::available().collect();
         for (count, width) in [(1, 3), (3, 32), (4, 64), (5, 70), (9, 130), (13, 256), (7, 17)] {
             let n = 6;
@@ -341,10 +411,40 @@ mod tests {
                 let o = c * l.out_step;
                 fma_chain(&a[c * l.a_step..], 1, &m, l.m_stride, n, &mut want[o..o + width]);
             }
+            let bias: Vec<f32> = (0..width).map(|j| 0.5 - j as f32 * 0.03).collect();
+            let mut from_bias = init.clone();
+            let mut from_zero = init.clone();
+            for c in 0..count {
+                let o = c * l.out_step;
+                from_bias[o..o + width].copy_from_slice(&bias);
+                fma_chain(&a[c * l.a_step..], 1, &m, l.m_stride, n, &mut from_bias[o..o + width]);
+                from_zero[o..o + width].fill(0.0);
+                fma_chain(&a[c * l.a_step..], 1, &m, l.m_stride, n, &mut from_zero[o..o + width]);
+            }
             for kern in &kernels {
-                let mut got = init.clone();
-                kern.run(|| fma_chains(kern, &l, &a, &m, &mut got));
-                assert_eq!(got, want, "{count} chains × {width} on {}", kern.path());
+                for (start, want) in [(Start::Out, &want), (Start::Row(&bias), &from_bias), (Start::Zero, &from_zero)] {
+                    let mut got = init.clone();
+                    kern.run(|| fma_chains(kern, &l, start, &a, &m, &mut got));
+                    assert_eq!(&got, want, "{count} chains × {width} from {start:?} on {}", kern.path());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn serial_dots_are_the_chains_in_order() {
+        for count in [1, 7, 8, 9, 19] {
+            let (n, a_step, out_stride) = (13, 15, 3);
+            let a: Vec<f32> = (0..count * a_step).map(|i| ((i * 31) % 19) as f32 * 0.07 - 0.6).collect();
+            let c: Vec<f32> = (0..n).map(|i| 0.9 - i as f32 * 0.11).collect();
+            let mut got = vec![f32::NAN; count * out_stride];
+            serial_dots(&a, a_step, &c, n, count, &mut got, out_stride);
+            for t in 0..count {
+                let mut want = [0.0f32];
+                for i in 0..n {
+                    axpy(a[t * a_step + i], &c[i..i + 1], &mut want);
+                }
+                assert_eq!(got[t * out_stride].to_bits(), want[0].to_bits(), "chain {t} of {count}");
             }
         }
     }
