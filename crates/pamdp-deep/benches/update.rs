@@ -107,9 +107,11 @@ pub fn pdqn_update_flops(nets: &PdqnNets, rows: usize) -> u64 {
 /// `W₁^s·s` once per sample (`B·S·H₁`) plus each pass's own parameter columns (`B·P·H₁` over the
 /// K passes), the middle layers per pass (`K·B·in·out`), only output k of pass k (`K·B·H_L`).
 /// Backward: `∂L/∂h_L` (`K·B·H_L` products), the output layer's gradient (`K·B·H_L`), the middle
-/// layers as usual, the first layer's gradient (`B·(S + P)·H₁`) and `∂L/∂x` (`B·P·H₁`). The
-/// parameter network's passes are counted as in [`pdqn_update_flops`]. Panics unless `nets` is
-/// MP-DQN's.
+/// layers as usual, the first layer's gradient (`B·(S + P)·H₁`) and `∂L/∂x` (`B·P·H₁`). With one
+/// hidden layer the Q step's forward makes only the taken pass of each sample
+/// (`QNet::forward_taken`): `B·S·H₁`, the taken action's parameter columns (counted as `P/K` on
+/// average), `B·H_L`; its backward `∂L/∂h_L` over `B` rows. The parameter network's passes are
+/// counted as in [`pdqn_update_flops`]. Panics unless `nets` is MP-DQN's.
 pub fn mpdqn_cheap_update_flops(nets: &PdqnNets, rows: usize) -> u64 {
     assert_eq!(nets.q.arch, QArch::MultiPass, "the cheaper form is MP-DQN's");
     let net = &nets.q.nets[0];
@@ -120,9 +122,11 @@ pub fn mpdqn_cheap_update_flops(nets: &PdqnNets, rows: usize) -> u64 {
     let hl = net.layers[last].inputs() as u64;
     let middle: u64 = net.layers[1..last].iter().map(|l| (l.inputs() * l.outputs()) as u64).sum();
     let fwd = b * ns * h1 + b * np * h1 + k * b * middle + k * b * hl;
-    let bwd_w = k * b * hl + k * b * hl + 2 * k * b * middle + b * (ns + np) * h1;
+    let (fwd_taken, dh_taken) =
+        if last == 1 { (b * ns * h1 + b * np * h1 / k + b * hl, b * hl) } else { (fwd, k * b * hl) };
+    let bwd_w = dh_taken + k * b * hl + 2 * k * b * middle + b * (ns + np) * h1;
     let bwd_x = k * b * hl + k * b * middle + b * np * h1;
-    let q = 2 * (fwd + fwd + bwd_w + fwd + bwd_x);
+    let q = 2 * (fwd + fwd_taken + bwd_w + fwd + bwd_x);
     let pt = &nets.param.passthrough;
     let p_fwd = mlp_forward_flops(&nets.param.mlp, rows) + 2 * (rows * pt.inputs() * pt.outputs()) as u64;
     let p_bwd = mlp_backward_flops(&nets.param.mlp, rows, true, false);
