@@ -26,6 +26,7 @@ use crate::error::ExperimentError;
 /// [evaluation]                     # greedy evaluations (τ = 0, Σ = 0) on a separate env
 /// every = 2000                     # every N training episodes (0: only at the end)
 /// episodes = 100                   # episodes per evaluation
+/// final_episodes = 1000            # optional: the one after training (default: `episodes`)
 ///
 /// [summary]
 /// window = 1000                    # the sliding-window mean's width
@@ -85,6 +86,10 @@ pub struct EvaluationConfig {
     /// Episodes per evaluation (default 100, MP-DQN's Q-PAMDP scripts).
     #[serde(default = "EvaluationConfig::default_episodes")]
     pub episodes: u64,
+    /// Episodes of the evaluation after the last training episode (default: `episodes`; 1000 in
+    /// MP-DQN's deep-agent scripts, whose reported number it is).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_episodes: Option<u64>,
 }
 
 impl EvaluationConfig {
@@ -97,9 +102,17 @@ impl EvaluationConfig {
     }
 }
 
+impl EvaluationConfig {
+    /// Episodes of the evaluation made after `at_episode` training episodes of a run of
+    /// `episodes`: `final_episodes` for the last one, `episodes` for the others.
+    pub fn length_at(&self, at_episode: u64, episodes: u64) -> u64 {
+        if at_episode >= episodes { self.final_episodes.unwrap_or(self.episodes) } else { self.episodes }
+    }
+}
+
 impl Default for EvaluationConfig {
     fn default() -> Self {
-        Self { every: Self::default_every(), episodes: Self::default_episodes() }
+        Self { every: Self::default_every(), episodes: Self::default_episodes(), final_episodes: None }
     }
 }
 
@@ -228,6 +241,9 @@ impl ExperimentConfig {
         if self.evaluation.episodes == 0 {
             return Err(err("key `evaluation.episodes`: must be at least 1".into()));
         }
+        if self.evaluation.final_episodes == Some(0) {
+            return Err(err("key `evaluation.final_episodes`: must be at least 1".into()));
+        }
         if self.summary.window == 0 {
             return Err(err("key `summary.window`: must be at least 1".into()));
         }
@@ -286,7 +302,7 @@ mod tests {
     fn defaults_are_filled_in() {
         let c = resolve(BASE).unwrap();
         assert_eq!((c.label.as_str(), c.runs, c.episodes, c.seed), ("x", 3, 20_000, 0));
-        assert_eq!(c.evaluation, EvaluationConfig { every: 2000, episodes: 100 });
+        assert_eq!(c.evaluation, EvaluationConfig { every: 2000, episodes: 100, final_episodes: None });
         assert_eq!(c.summary.window, 1000);
         assert_eq!(c.preset, AgentPreset::builtin("goal-qpamdp1-orig").unwrap());
         assert_eq!(c.checkpoint_every, 0);

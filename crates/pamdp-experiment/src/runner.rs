@@ -55,7 +55,8 @@ pub fn run_one_until(
             evals: Vec::new(),
         },
     };
-    let (every, n) = (config.evaluation.every, config.evaluation.episodes);
+    let every = config.evaluation.every;
+    let length = |at: u64| config.evaluation.length_at(at, config.episodes);
     let checkpoint_every = if checkpoint.is_some() { config.checkpoint_every } else { 0 };
     loop {
         let mut eval_error: Option<EvalError> = None;
@@ -65,7 +66,7 @@ pub fn run_one_until(
                 episodes.push(EpisodeRow::from_record(record, metric));
                 let done = record.episode + 1;
                 if every > 0 && done % every == 0 && eval_error.is_none() {
-                    match evaluator.evaluate(n) {
+                    match evaluator.evaluate(length(done)) {
                         Ok(e) => evals.push(EvalRow::from_summary(done, &e)),
                         Err(e) => eval_error = Some(e),
                     }
@@ -90,7 +91,7 @@ pub fn run_one_until(
     }
     let ran = session.episodes();
     if evals.last().is_none_or(|e| e.at_episode != ran) {
-        let e = session.evaluate(n).map_err(|cause| ExperimentError::Eval { run, cause })?;
+        let e = session.evaluate(length(ran)).map_err(|cause| ExperimentError::Eval { run, cause })?;
         evals.push(EvalRow::from_summary(ran, &e));
     }
     Ok(RunOutput { episodes, evals, session, seconds: start.elapsed().as_secs_f64() })

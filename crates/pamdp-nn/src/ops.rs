@@ -68,8 +68,8 @@ const SERIAL_GROUP: usize = 8;
 
 /// `out[t·out_stride] = fma(a_{t,n−1}, c_{n−1}, … fma(a_{t,0}, c_0, 0))` for `t < count`, with
 /// `a_{t,i} = a[t·a_step + i]`: single outputs of a wide product (the chain over `i` in order
-/// that [`fma_chain`] makes for each output), [`SERIAL_GROUP`] chains at a time so that they
-/// overlap instead of waiting on each other. Panics if a slice is too short.
+/// that [`fma_chain`] makes for each output), eight chains at a time so that they overlap
+/// instead of waiting on each other. Panics if a slice is too short.
 #[inline(always)]
 pub fn serial_dots(a: &[f32], a_step: usize, c: &[f32], n: usize, count: usize, out: &mut [f32], out_stride: usize) {
     let c = &c[..n];
