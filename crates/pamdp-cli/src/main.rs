@@ -26,7 +26,8 @@ enum Command {
     Presets(cmd::presets::Args),
     /// Train one agent from a preset (one run, one thread) and write its learning curve.
     Train(cmd::train::Args),
-    /// Reproduce the paper: every experiment of configs/paper/, its figures and report.md.
+    /// Reproduce a comparison: the Q-PAMDP paper (configs/paper/, the default) or the deep
+    /// baselines (`deep`, configs/deep/), with figures and report.md.
     Reproduce(cmd::reproduce::Args),
     /// Run an experiment config: its independent runs in parallel, into a results directory.
     Run(cmd::run::Args),

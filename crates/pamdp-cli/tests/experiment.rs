@@ -148,3 +148,20 @@ fn reproduce_quick_writes_both_figures_and_the_report() {
         assert!(report.contains(expected), "{expected} missing from the report:\n{report}");
     }
 }
+
+#[test]
+fn reproduce_names_its_suites_and_keeps_the_deep_options_to_deep() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("paper");
+    let stdout = ok(&pamdp(&["reproduce", "masson2016", "--quick", "--out", path(&out)]));
+    assert!(stdout.trim_end().ends_with("report.md"), "{stdout}");
+    let out = pamdp(&["reproduce", "masson2016", "--report-only"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("options of `pamdp reproduce deep`"), "{}", text(&out.stderr));
+    let out = pamdp(&["reproduce", "deep", "--report-only", "--out", path(&tmp.path().join("nothing"))]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("platform-pdqn"), "the missing results are named: {}", text(&out.stderr));
+    let out = pamdp(&["reproduce", "dep"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("deep"), "the suites are listed: {}", text(&out.stderr));
+}

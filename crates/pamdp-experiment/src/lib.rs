@@ -1,14 +1,17 @@
-//! # pamdp-experiment — experiments and the paper's reproduction
+//! # pamdp-experiment — experiments and the comparisons they reproduce
 //!
 //! Experiment configs as data ([`config`]), independent seeded runs ([`runner`], [`seeds`]) run
 //! in parallel into resumable, shardable results directories ([`experiment`], [`shard`],
 //! [`manifest`], [`checkpoint`]), the statistics of the paper's learning curves ([`summary`]),
-//! figures ([`plot`], [`figures`]), and the paper's reproduction with its report
-//! ([`reproduce`], [`report`]). Learners are reached only through `pamdp-agents`: a run is a
+//! figures ([`plot`], [`figures`]), the Q-PAMDP paper's reproduction with its report
+//! ([`reproduce`], [`report`]) and the deep baselines' comparison with its own ([`deep`],
+//! [`deep_report`]). Learners are reached only through `pamdp-agents`: a run is a
 //! [`pamdp_agents::Session`].
 
 pub mod checkpoint;
 pub mod config;
+pub mod deep;
+pub mod deep_report;
 mod error;
 pub mod experiment;
 pub mod figures;
