@@ -13,10 +13,11 @@ use serde::Deserialize;
 use crate::config::{CliOverrides, ResolvedConfig};
 use crate::deep_report::write_deep_report;
 use crate::error::ExperimentError;
-use crate::experiment::{Progress, RunRequest, episodes_path, evals_path, is_complete, read_config, run_experiment};
-use crate::figures::PlotMetric;
+use crate::experiment::{Progress, RunRequest, episodes_path, evals_path, is_complete, run_experiment};
+use crate::figures::{MethodCurves, PlotMetric};
 use crate::manifest::Manifest;
 use crate::plot::{Curve, Figure, draw};
+use crate::report::domain_name;
 use crate::shard::Shard;
 use crate::summary::{Stats, summarise, summarise_evals};
 
@@ -152,14 +153,6 @@ pub struct DeepResult {
     pub greedy_curve: Curve,
 }
 
-/// The level a greedy evaluation is judged by: Goal's goal probability, Platform's return.
-pub fn greedy_metric(domain: Domain) -> PlotMetric {
-    match domain {
-        Domain::Goal => PlotMetric::GreedySuccess,
-        Domain::Platform => PlotMetric::GreedyReturn,
-    }
-}
-
 impl DeepResult {
     /// Reads the results of `config` in `dir` (every complete run).
     pub fn load(config: &ResolvedConfig, dir: &Path, published: &[Published]) -> Result<Self, ExperimentError> {
@@ -178,37 +171,23 @@ impl DeepResult {
             return Err(ExperimentError::NoResults { path: dir.to_path_buf(), message: "no complete run".into() });
         }
         let domain = config.preset.env().domain;
-        let level = |e: &pamdp_agents::EvalRow| match domain {
-            Domain::Goal => e.success_rate,
-            Domain::Platform => e.mean_return,
-        };
+        let level = PlotMetric::greedy_level(domain);
         let mut returns = Vec::with_capacity(complete.len());
         let mut evals = Vec::with_capacity(complete.len());
         for &run in &complete {
             returns.push(read_episodes(&episodes_path(dir, run))?.iter().map(|e| e.ret).collect::<Vec<f64>>());
             evals.push(read_evals(&evals_path(dir, run))?);
         }
-        let finals: Vec<f64> = evals.iter().filter_map(|e| e.last()).map(level).collect();
+        let finals: Vec<f64> = evals.iter().filter_map(|e| e.last()).filter_map(|e| level.of_evaluation(e)).collect();
         let means: Vec<f64> = returns.iter().map(|r| r.iter().sum::<f64>() / r.len().max(1) as f64).collect();
         let no_results = |what: &str| ExperimentError::NoResults { path: dir.to_path_buf(), message: what.into() };
-        let summary = summarise(&returns, config.summary.window);
-        let return_curve = Curve {
+        let curves = MethodCurves {
             label: config.label.clone(),
-            x: summary.iter().map(|r| (r.episode + 1) as f64).collect(),
-            mean: summary.iter().map(|r| r.window.mean).collect(),
-            se: summary.iter().map(|r| r.window.se.unwrap_or(f64::NAN)).collect(),
+            domain,
+            summary: summarise(&returns, config.summary.window),
+            evals: summarise_evals(&evals),
         };
-        let eval_summary = summarise_evals(&evals);
-        let greedy_stats = |r: &crate::summary::EvalSummaryRow| match domain {
-            Domain::Goal => r.success_rate,
-            Domain::Platform => r.mean_return,
-        };
-        let greedy_curve = Curve {
-            label: config.label.clone(),
-            x: eval_summary.iter().map(|r| r.at_episode as f64).collect(),
-            mean: eval_summary.iter().map(|r| greedy_stats(r).mean).collect(),
-            se: eval_summary.iter().map(|r| greedy_stats(r).se.unwrap_or(f64::NAN)).collect(),
-        };
+        let (return_curve, greedy_curve) = (curves.curve(PlotMetric::Window), curves.curve(level));
         Ok(Self {
             config: config.clone(),
             runs: complete.len(),
@@ -240,11 +219,7 @@ pub fn reproduce_deep(request: &DeepRequest, progress: &dyn Progress) -> Result<
     let published = published()?;
     let results: Vec<DeepResult> = configs
         .iter()
-        .map(|c| {
-            let dir = request.out.join(&c.name);
-            read_config(&dir)?;
-            DeepResult::load(c, &dir, &published)
-        })
+        .map(|c| DeepResult::load(c, &request.out.join(&c.name), &published))
         .collect::<Result<_, _>>()?;
     for domain in Domain::ALL {
         draw_deep_figures(domain, &results, &request.out)?;
@@ -256,10 +231,7 @@ pub fn reproduce_deep(request: &DeepRequest, progress: &dyn Progress) -> Result<
 /// `<domain>-greedy.png/.svg` (the greedy evaluations during training) in `out`.
 pub fn draw_deep_figures(domain: Domain, results: &[DeepResult], out: &Path) -> Result<Vec<PathBuf>, ExperimentError> {
     let of_domain: Vec<&DeepResult> = results.iter().filter(|r| r.config.preset.env().domain == domain).collect();
-    let name = match domain {
-        Domain::Goal => "Goal",
-        Domain::Platform => "Platform",
-    };
+    let name = domain_name(domain);
     let window = of_domain.first().map_or(1000, |r| r.config.summary.window);
     let training = Figure {
         title: format!("{name}: training return, {window}-episode window mean ± s.e. over runs"),
@@ -268,7 +240,7 @@ pub fn draw_deep_figures(domain: Domain, results: &[DeepResult], out: &Path) -> 
         y_range: None,
         error_bars_every: Some(2000.0),
     };
-    let greedy = crate::figures::figure(domain, greedy_metric(domain), None);
+    let greedy = crate::figures::figure(domain, PlotMetric::greedy_level(domain), None);
     let mut files = Vec::with_capacity(4);
     for (suffix, figure, curves) in [
         ("return", training, of_domain.iter().map(|r| r.return_curve.clone()).collect::<Vec<_>>()),

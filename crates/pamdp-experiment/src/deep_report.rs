@@ -10,10 +10,8 @@ use pamdp_domains::Domain;
 
 use crate::deep::{DeepRequest, DeepResult, Published};
 use crate::error::ExperimentError;
+use crate::report::{AGREEMENT_FLOOR, agreement, domain_name, pm};
 use crate::summary::Stats;
-
-/// The smallest difference the verdict tolerates, whatever the standard errors.
-pub const AGREEMENT_FLOOR: f64 = 0.05;
 
 /// A greedy level below which a run counts as stuck (Platform: less than half the level covered;
 /// Goal: fewer than one goal in ten).
@@ -24,38 +22,15 @@ fn stuck_below(domain: Domain) -> f64 {
     }
 }
 
-/// How our final greedy level compares with a published one: "agrees" when the difference is
-/// at most `max(2·s.e. + the published ±, AGREEMENT_FLOOR)`, else "higher" or "lower".
+/// How our final greedy level compares with a published one, by [`agreement`].
 pub fn verdict(ours: &Stats, published: &Published) -> &'static str {
-    let tolerance = (2.0 * ours.se.unwrap_or(0.0) + published.plus_minus.unwrap_or(0.0)).max(AGREEMENT_FLOOR);
-    let diff = ours.mean - published.value;
-    if diff.abs() <= tolerance {
-        "agrees"
-    } else if diff > 0.0 {
-        "higher"
-    } else {
-        "lower"
-    }
-}
-
-fn pm(s: &Stats) -> String {
-    match s.se {
-        Some(se) => format!("{:.3} ± {:.3}", s.mean, se),
-        None => format!("{:.3}", s.mean),
-    }
+    agreement(ours, published.value, published.plus_minus.unwrap_or(0.0))
 }
 
 fn published_text(p: &Published) -> String {
     match p.plus_minus {
         Some(x) => format!("{:.3} ± {x:.2}", p.value),
         None => format!("{:.3}", p.value),
-    }
-}
-
-fn domain_name(domain: Domain) -> &'static str {
-    match domain {
-        Domain::Goal => "Goal",
-        Domain::Platform => "Platform",
     }
 }
 

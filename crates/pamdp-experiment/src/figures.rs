@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use pamdp_agents::EvalRow;
 use pamdp_domains::Domain;
 use serde::{Deserialize, Serialize};
 
@@ -25,6 +26,26 @@ pub enum PlotMetric {
     GreedyReturn,
     /// The greedy evaluations' success rate (Goal: goal probability).
     GreedySuccess,
+}
+
+impl PlotMetric {
+    /// The metric a domain's greedy evaluations are judged by: Goal's goal probability
+    /// (success rate), Platform's return.
+    pub fn greedy_level(domain: Domain) -> Self {
+        match domain {
+            Domain::Goal => Self::GreedySuccess,
+            Domain::Platform => Self::GreedyReturn,
+        }
+    }
+
+    /// This metric's value in one run's evaluation; `None` for the training metrics.
+    pub fn of_evaluation(self, evaluation: &EvalRow) -> Option<f64> {
+        match self {
+            Self::Cumulative | Self::Window => None,
+            Self::GreedyReturn => Some(evaluation.mean_return),
+            Self::GreedySuccess => Some(evaluation.success_rate),
+        }
+    }
 }
 
 /// One results directory's curves.
@@ -151,10 +172,7 @@ pub fn draw_domain_figures(
     curves: &[MethodCurves],
     out: &Path,
 ) -> Result<Vec<PathBuf>, ExperimentError> {
-    let greedy = match domain {
-        Domain::Goal => PlotMetric::GreedySuccess,
-        Domain::Platform => PlotMetric::GreedyReturn,
-    };
+    let greedy = PlotMetric::greedy_level(domain);
     let mut files = draw_metric(curves, PlotMetric::Cumulative, &out.join(domain.as_str()), None)?.to_vec();
     files.extend(draw_metric(curves, greedy, &out.join(format!("{}-greedy", domain.as_str())), None)?);
     Ok(files)

@@ -73,23 +73,32 @@ impl Row {
         })
     }
 
-    /// How our level compares with the paper's: within two standard errors or 0.05 of it is
-    /// agreement.
+    /// How our level compares with the paper's, by [`agreement`] (the paper gives no ±).
     pub fn verdict(&self) -> Option<&'static str> {
-        let paper = self.published?;
-        let diff = self.cumulative.mean - paper;
-        let tolerance = (2.0 * self.cumulative.se.unwrap_or(0.0)).max(0.05);
-        Some(if diff.abs() <= tolerance {
-            "agrees"
-        } else if diff > 0.0 {
-            "higher"
-        } else {
-            "lower"
-        })
+        Some(agreement(&self.cumulative, self.published?, 0.0))
     }
 }
 
-fn pm(s: &Stats) -> String {
+/// The smallest difference [`agreement`] tolerates, whatever the standard errors.
+pub const AGREEMENT_FLOOR: f64 = 0.05;
+
+/// How a level of ours (mean ± s.e. over runs) compares with a published value whose own
+/// spread is `published_pm` (0 where none is given): "agrees" when they differ by at most
+/// `max(2·s.e. + published_pm, AGREEMENT_FLOOR)`, else "higher" or "lower".
+pub fn agreement(ours: &Stats, published: f64, published_pm: f64) -> &'static str {
+    let tolerance = (2.0 * ours.se.unwrap_or(0.0) + published_pm).max(AGREEMENT_FLOOR);
+    let diff = ours.mean - published;
+    if diff.abs() <= tolerance {
+        "agrees"
+    } else if diff > 0.0 {
+        "higher"
+    } else {
+        "lower"
+    }
+}
+
+/// `mean ± s.e.` to three decimals (the mean alone where there is no s.e.).
+pub(crate) fn pm(s: &Stats) -> String {
     match s.se {
         Some(se) => format!("{:.3} ± {:.3}", s.mean, se),
         None => format!("{:.3}", s.mean),
@@ -152,7 +161,8 @@ fn header(md: &mut String, request: &ReproduceRequest, total: f64) {
     );
 }
 
-fn domain_name(domain: Domain) -> &'static str {
+/// The domain's name as the reports write it.
+pub(crate) fn domain_name(domain: Domain) -> &'static str {
     match domain {
         Domain::Goal => "Goal",
         Domain::Platform => "Platform",
@@ -225,3 +235,27 @@ fn discussion(md: &mut String, rows: &[Row], results: &[ExperimentResult]) {
 
 /// The fixed part of the discussion: what the comparison rests on.
 const NOTES: &str = include_str!("report_notes.md");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stats(mean: f64, se: Option<f64>) -> Stats {
+        Stats { mean, se, n: 10 }
+    }
+
+    #[test]
+    fn agreement_tolerates_two_standard_errors_plus_the_published_spread() {
+        // Tolerance 2·0.04 + 0.05 = 0.13.
+        assert_eq!(agreement(&stats(0.80, Some(0.04)), 0.67, 0.05), "agrees");
+        assert_eq!(agreement(&stats(0.81, Some(0.04)), 0.67, 0.05), "higher");
+        assert_eq!(agreement(&stats(0.53, Some(0.04)), 0.67, 0.05), "lower");
+    }
+
+    #[test]
+    fn agreement_never_tolerates_less_than_the_floor() {
+        assert_eq!(agreement(&stats(0.54, Some(0.0)), 0.5, 0.0), "agrees");
+        assert_eq!(agreement(&stats(0.44, None), 0.5, 0.0), "lower");
+        assert_eq!(agreement(&stats(0.5 + AGREEMENT_FLOOR + 0.01, None), 0.5, 0.0), "higher");
+    }
+}

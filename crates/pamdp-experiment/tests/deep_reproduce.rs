@@ -1,9 +1,9 @@
 //! `pamdp reproduce deep --quick`: every output is written, the report can be rewritten from the
-//! results alone, and a shard writes its runs but no report.
+//! results alone, and shards write only their runs, which merged give the results of one machine.
 
 use std::path::Path;
 
-use pamdp_experiment::deep::{DEEP, DeepRequest, deep_configs, published, reproduce_deep};
+use pamdp_experiment::deep::{DEEP, DeepRequest, DeepResult, deep_configs, published, reproduce_deep};
 use pamdp_experiment::{ExperimentError, NoProgress, Shard};
 
 fn request(out: &Path) -> DeepRequest {
@@ -55,14 +55,40 @@ fn the_quick_comparison_writes_every_result_figure_and_the_report() {
 }
 
 #[test]
-fn a_shard_writes_its_runs_and_no_report() {
+fn shards_write_their_runs_and_merged_give_the_results_of_one_machine() {
     let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("shard");
-    let shard = DeepRequest { shard: Shard { index: 1, count: 2 }, ..request(&out) };
-    assert_eq!(reproduce_deep(&shard, &NoProgress).unwrap(), None);
-    assert!(!out.join("report.md").exists());
-    assert!(out.join("platform-mpdqn/runs/run-001.csv").is_file());
-    assert!(!out.join("platform-mpdqn/runs/run-000.csv").exists(), "run 0 is shard 0's");
+    let whole = tmp.path().join("whole");
+    reproduce_deep(&request(&whole), &NoProgress).unwrap();
+    let shards: Vec<_> = (0..2).map(|i| tmp.path().join(format!("shard-{i}"))).collect();
+    for (index, dir) in shards.iter().enumerate() {
+        let shard = DeepRequest { shard: Shard { index, count: 2 }, ..request(dir) };
+        assert_eq!(reproduce_deep(&shard, &NoProgress).unwrap(), None, "a shard writes no report");
+        assert!(!dir.join("report.md").exists());
+        let (mine, other) = (format!("runs/run-00{index}.csv"), format!("runs/run-00{}.csv", 1 - index));
+        assert!(dir.join("platform-mpdqn").join(&mine).is_file(), "shard {index} writes {mine}");
+        assert!(!dir.join("platform-mpdqn").join(&other).exists(), "{other} is the other shard's");
+    }
+    let merged = tmp.path().join("merged");
+    let configs = deep_configs(true).unwrap();
+    for config in &configs {
+        let parts: Vec<_> = shards.iter().map(|d| d.join(&config.name)).collect();
+        pamdp_experiment::merge(&merged.join(&config.name), &parts, false).unwrap();
+    }
+    let only = DeepRequest { report_only: true, ..request(&merged) };
+    let report = reproduce_deep(&only, &NoProgress).unwrap().expect("a report");
+    assert!(report.is_file());
+    let published = published().unwrap();
+    for config in &configs {
+        let a = DeepResult::load(config, &whole.join(&config.name), &published).unwrap();
+        let b = DeepResult::load(config, &merged.join(&config.name), &published).unwrap();
+        assert_eq!(
+            (a.runs, &a.greedy_runs, a.training.mean),
+            (b.runs, &b.greedy_runs, b.training.mean),
+            "{}",
+            config.name
+        );
+        assert_eq!(a.return_curve, b.return_curve, "{}", config.name);
+    }
 }
 
 #[test]

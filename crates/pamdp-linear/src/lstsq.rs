@@ -68,8 +68,10 @@ pub struct MinNormSolution {
 ///
 /// Singular values `σ ≤ rcond·σ_max` are treated as zero (numpy `pinv`). The SVD is nalgebra's,
 /// polished by one-sided Jacobi rotations until it is backward stable: nalgebra's alone misses
-/// numpy's `w` by up to 2·10⁻⁷ on a recorded Platform batch, the polished one by ≤ 10⁻⁹. Allocates
-/// (the SVD works on its own copy of A); it runs once per eNAC update, not per step.
+/// numpy's `w` by up to 2·10⁻⁷ on a recorded Platform batch, the polished one by ≤ 10⁻⁹. A wide A
+/// is first reduced to a square triangular factor by a Householder QR of Aᵀ (as LAPACK's
+/// `dgesdd` does for a long side well beyond the short one), so the SVD is of a rows × rows
+/// matrix. Allocates (the SVD works on its own copies); it runs once per eNAC update, not per step.
 pub fn min_norm_lstsq(a: &[f64], rows: usize, cols: usize, b: &[f64], rcond: f64) -> Result<Vec<f64>, LstsqError> {
     min_norm_lstsq_svd(a, rows, cols, b, rcond).map(|solution| solution.x)
 }
@@ -84,17 +86,52 @@ pub fn min_norm_lstsq_svd(
 ) -> Result<MinNormSolution, LstsqError> {
     check_problem(a, rows, cols, b)?;
     check_rcond(rcond)?;
-    let svd = ThinSvd::new(a, rows, cols, true)?;
-    let singular_values = svd.sorted_singular_values();
-    let cutoff = rcond * singular_values[0];
-    let x = svd.pseudo_inverse_times(b, cutoff);
+    let (x, singular_values) = if rows < cols {
+        wide_pseudo_inverse_times(a, rows, cols, b, rcond)?
+    } else {
+        let svd = ThinSvd::new(a, rows, cols, true)?;
+        let singular_values = svd.sorted_singular_values();
+        (svd.pseudo_inverse_times(b, rcond * singular_values[0]), singular_values)
+    };
     check_finite("solution", &x)?;
+    let cutoff = rcond * singular_values[0];
     Ok(MinNormSolution { x, rank: singular_values.iter().filter(|&&s| s > cutoff).count(), singular_values })
 }
 
-/// A thin SVD of A through its tall orientation M (A itself when rows ≥ cols, else Aᵀ; m × n
-/// with m ≥ n): `M·V = B` with V orthogonal (n × n) and the columns of B orthogonal, so that
-/// `M = U Σ Vᵀ` with `σ_j = ‖b_j‖` and `u_j = b_j/σ_j`.
+/// pinv(A)·b and the singular values of a wide A (rows < cols), through a Householder QR of Aᵀ
+/// first: `Aᵀ/s = Q·R` with Q (cols × rows) orthonormal columns and R (rows × rows) upper
+/// triangular, so `A/s = Rᵀ·Qᵀ`, the singular values of A/s are those of Rᵀ, and
+/// `pinv(A)·b = Q·pinv(Rᵀ)·b / s` (Qᵀ has orthonormal rows). The SVD ([`ThinSvd`], polished)
+/// is then that of the small square Rᵀ: its Jacobi sweeps cost rows³ instead of rows²·cols
+/// (direct eNAC: 50 × 544 on Platform, 50 × 3188 on Goal). s = max|a_ij| (1 for A = 0) keeps the
+/// reflectors' norms clear of overflow; both steps are backward stable, so the result is that of
+/// the SVD of A itself to working precision.
+fn wide_pseudo_inverse_times(
+    a: &[f64],
+    rows: usize,
+    cols: usize,
+    b: &[f64],
+    rcond: f64,
+) -> Result<(Vec<f64>, Vec<f64>), LstsqError> {
+    // A row-major slice is Aᵀ column-major.
+    let mut at = DMatrix::from_column_slice(cols, rows, a);
+    let max = at.amax();
+    let scale = if max > 0.0 { max } else { 1.0 };
+    at.unscale_mut(scale);
+    let qr = at.qr();
+    let (q, r) = (qr.q(), qr.r());
+    // R column-major is Rᵀ row-major.
+    let svd = ThinSvd::new(r.as_slice(), rows, rows, true).map_err(|_| LstsqError::SvdFailed { rows, cols })?;
+    let scaled_sigma = svd.sorted_singular_values();
+    let z = svd.pseudo_inverse_times(b, rcond * scaled_sigma[0]);
+    let mut x = q * DVector::from_vec(z);
+    x.unscale_mut(scale);
+    Ok((x.as_slice().to_vec(), scaled_sigma.iter().map(|sigma| scale * sigma).collect()))
+}
+
+/// A thin SVD of a tall or square A (m × n, m ≥ n), through M = A/s: `M·V = B` with V
+/// orthogonal (n × n) and the columns of B orthogonal, so that `M = U Σ Vᵀ` with `σ_j = ‖b_j‖`
+/// and `u_j = b_j/σ_j`.
 ///
 /// V starts from nalgebra's SVD and is then polished by one-sided (Hestenes) Jacobi rotations
 /// until every pair of columns of B is orthogonal to working precision. The polish is needed:
@@ -103,11 +140,9 @@ pub fn min_norm_lstsq_svd(
 /// Jacobi rotations make the decomposition backward stable. If nalgebra's SVD does not converge,
 /// the rotations start from V = I.
 ///
-/// M is scaled by 1/max|a_ij| first (no overflow or underflow in the squared norms). Columns of B
-/// with norm ≤ ε²·‖M‖_F are pure round-off: they are not rotated and count as σ = 0.
+/// s = max|a_ij| (no overflow or underflow in the squared norms). Columns of B with norm
+/// ≤ ε²·‖M‖_F are pure round-off: they are not rotated and count as σ = 0.
 struct ThinSvd {
-    /// Whether M = Aᵀ (A had fewer rows than columns).
-    transposed: bool,
     /// m, the rows of M.
     m: usize,
     /// n, the columns of M (n ≤ m).
@@ -116,7 +151,7 @@ struct ThinSvd {
     b: DMatrix<f64>,
     /// V, column-major n × n.
     v: DMatrix<f64>,
-    /// The scale s of M = A/s (or Aᵀ/s): max |a_ij|, or 1 for A = 0.
+    /// The scale s of M = A/s: max |a_ij|, or 1 for A = 0.
     scale: f64,
     /// Column norms up to this are treated as 0 (ε²·‖M‖_F).
     negligible: f64,
@@ -126,20 +161,18 @@ struct ThinSvd {
 const MAX_JACOBI_SWEEPS: usize = 60;
 
 impl ThinSvd {
-    /// The decomposition of the row-major `rows × cols` matrix `a`, the Jacobi rotations starting
-    /// from nalgebra's V when `warm_start`, else from V = I.
+    /// The decomposition of the row-major `rows × cols` matrix `a` (rows ≥ cols), the Jacobi
+    /// rotations starting from nalgebra's V when `warm_start`, else from V = I.
     fn new(a: &[f64], rows: usize, cols: usize, warm_start: bool) -> Result<Self, LstsqError> {
-        let transposed = rows < cols;
-        // A row-major slice is Aᵀ column-major.
-        let mut m =
-            if transposed { DMatrix::from_column_slice(cols, rows, a) } else { DMatrix::from_row_slice(rows, cols, a) };
+        debug_assert!(rows >= cols, "ThinSvd takes a tall or square matrix, got {rows} × {cols}");
+        let mut m = DMatrix::from_row_slice(rows, cols, a);
         let max = m.amax();
         let scale = if max > 0.0 { max } else { 1.0 };
         m.unscale_mut(scale);
         let (m_rows, n) = m.shape();
         let v = warm_start.then(|| nalgebra_v(&m)).flatten().unwrap_or_else(|| DMatrix::identity(n, n));
         let negligible = f64::EPSILON * f64::EPSILON * m.norm();
-        let mut svd = Self { transposed, m: m_rows, n, b: &m * &v, v, scale, negligible };
+        let mut svd = Self { m: m_rows, n, b: &m * &v, v, scale, negligible };
         if svd.polish() { Ok(svd) } else { Err(LstsqError::SvdFailed { rows, cols }) }
     }
 
@@ -192,15 +225,14 @@ impl ThinSvd {
     }
 
     /// pinv(A)·rhs keeping the singular values `σ > cutoff`: with M = A/s,
-    /// `Σ_j v_j (b_j·rhs)/σ_j²/s` (or `b_j (v_j·rhs)` for M = Aᵀ/s), σ_j those of M.
+    /// `Σ_j v_j (b_j·rhs)/σ_j²/s`, σ_j those of M.
     fn pseudo_inverse_times(&self, rhs: &[f64], cutoff: f64) -> Vec<f64> {
         let rhs = DVector::from_column_slice(rhs);
-        let (inner, outer) = if self.transposed { (&self.v, &self.b) } else { (&self.b, &self.v) };
-        let mut x = DVector::zeros(outer.nrows());
+        let mut x = DVector::zeros(self.n);
         for j in 0..self.n {
             let sigma = self.scaled_singular_value(j);
             if self.scale * sigma > cutoff {
-                x.axpy(inner.column(j).dot(&rhs) / sigma / sigma, &outer.column(j), 1.0);
+                x.axpy(self.b.column(j).dot(&rhs) / sigma / sigma, &self.v.column(j), 1.0);
             }
         }
         x.unscale_mut(self.scale);
@@ -305,10 +337,12 @@ mod tests {
 
     #[test]
     fn jacobi_from_the_identity_agrees_with_the_warm_start() {
-        // A wide, rank-deficient matrix (column 3 = column 0, row 2 = row 0 + row 1) and its
-        // transpose: the cold start (pure one-sided Jacobi) gives the same σ and pinv·b.
+        // The transpose of a wide, rank-deficient matrix (column 3 = column 0, row 2 = row 0 +
+        // row 1), and its square upper-left block: the cold start (pure one-sided Jacobi) gives
+        // the same σ and pinv·b.
         let a = [1.0, 2.0, -1.0, 1.0, 0.5, 3.0, 0.0, 2.0, 3.0, 1.5, 4.0, 2.0, 1.0, 4.0, 2.0];
-        for (rows, cols, data) in [(3, 5, a.to_vec()), (5, 3, transpose(&a, 3, 5))] {
+        let square = [a[0], a[1], a[2], a[5], a[6], a[7], a[10], a[11], a[12]];
+        for (rows, cols, data) in [(5, 3, transpose(&a, 3, 5)), (3, 3, square.to_vec())] {
             let b: Vec<f64> = (0..rows).map(|i| i as f64 - 0.7).collect();
             let warm = ThinSvd::new(&data, rows, cols, true).unwrap();
             let cold = ThinSvd::new(&data, rows, cols, false).unwrap();
@@ -318,6 +352,57 @@ mod tests {
             let cutoff = NUMPY_RCOND * sw[0];
             let (xw, xc) = (warm.pseudo_inverse_times(&b, cutoff), cold.pseudo_inverse_times(&b, cutoff));
             assert_relative_eq!(xw.as_slice(), xc.as_slice(), epsilon = 1e-13);
+        }
+    }
+
+    /// A random `rows × cols` matrix of rank `rank` (a product of random rows × rank and
+    /// rank × cols factors), entries of either sign, with one column exactly zero.
+    fn random_low_rank(rows: usize, cols: usize, rank: usize, seed: u64) -> Vec<f64> {
+        use rand::RngExt;
+        let mut rng = pamdp_core::seed::rng_from_seed(seed);
+        let mut draw = |n: usize| (0..n).map(|_| 2.0 * rng.random::<f64>() - 1.0).collect::<Vec<f64>>();
+        let (left, right) = (draw(rows * rank), draw(rank * cols));
+        let mut a = vec![0.0; rows * cols];
+        for i in 0..rows {
+            for j in 0..cols - 1 {
+                a[i * cols + j] = (0..rank).map(|k| left[i * rank + k] * right[k * cols + j]).sum();
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn wide_solve_matches_the_normal_equations_of_the_rows() {
+        // pinv(A) = Aᵀ·pinv(A·Aᵀ), and the squared singular values of A are those of the square,
+        // symmetric A·Aᵀ (solved on the tall path): an independent route to what the QR-first
+        // route gives, on wide matrices of full row rank and of lower rank, at eNAC's shape too.
+        for (rows, cols, rank, seed) in [(6, 40, 6, 1), (6, 40, 4, 2), (50, 544, 30, 3), (12, 13, 12, 4)] {
+            let a = random_low_rank(rows, cols, rank, seed);
+            let b: Vec<f64> = (0..rows).map(|i| (i as f64 * 0.37).sin()).collect();
+            let wide = min_norm_lstsq_svd(&a, rows, cols, &b, NUMPY_RCOND).unwrap();
+            assert_eq!(wide.rank, rank);
+            let am = DMatrix::from_row_slice(rows, cols, &a);
+            let gram = &am * am.transpose();
+            let gram_rows: Vec<f64> = gram.transpose().as_slice().to_vec();
+            // The Gram matrix squares the condition number: its cut-off must be wider.
+            let square = min_norm_lstsq_svd(&gram_rows, rows, rows, &b, 1e-12).unwrap();
+            assert_eq!(square.rank, rank);
+            // The Gram route loses κ(A·Aᵀ)·ε ≈ 10⁻⁹ relative here; a wrong route would be far off.
+            let lambda_max = square.singular_values[0];
+            for (sigma, lambda) in wide.singular_values.iter().zip(&square.singular_values).take(rank) {
+                assert_relative_eq!(sigma * sigma, *lambda, epsilon = 1e-13 * lambda_max);
+            }
+            let reference = am.transpose() * DVector::from_vec(square.x);
+            let x = DVector::from_column_slice(&wide.x);
+            assert!((&x - &reference).amax() <= 1e-7 * reference.amax(), "{}", (&x - &reference).amax());
+            // Least-squares optimality, Aᵀ(A·x − b) = 0, to the working precision of A itself.
+            let normal = am.transpose() * (&am * &x - DVector::from_column_slice(&b));
+            assert!(normal.amax() <= 1e-12 * lambda_max * x.amax().max(1.0), "{}", normal.amax());
+            // The zero column gets no weight, and A·x reproduces b where b is reachable.
+            assert!(wide.x[cols - 1].abs() <= 1e-15, "{}", wide.x[cols - 1]);
+            if rank == rows {
+                assert_relative_eq!((&am * &x).as_slice(), b.as_slice(), epsilon = 1e-11);
+            }
         }
     }
 

@@ -1,8 +1,8 @@
 //! The MP-DQN Platform update written on a general-purpose framework, candle (`candle-core`, CPU,
-//! reverse-mode autograd through `Var` and `backward()`), timed beside this crate's
+//! reverse-mode autograd through `Var` and `backward()`), timed beside `pamdp-deep`'s
 //! [`PdqnUpdate::update`] on the same batch (`docs/deep-performance.md`).
 //!
-//! Shapes and steps follow `src/pdqn.rs` (B = 128, S = 9, P = 3, K = 3, hidden 128, ReLU):
+//! Shapes and steps follow `crates/pamdp-deep/src/pdqn.rs` (B = 128, S = 9, P = 3, K = 3, hidden 128, ReLU):
 //!
 //! 1. `y = r + (1 − t)·γ·max_k Q'(s', x'(s'))` with the target networks (plain tensors, so no
 //!    graph is recorded), the target parameter network with its frozen passthrough;
@@ -27,7 +27,7 @@
 //! core), so this benchmark re-runs itself with `RAYON_NUM_THREADS=1` unless the variable is set.
 //!
 //! ```text
-//! cargo bench -p pamdp-deep --bench candle -- --warm-up-time 1 --measurement-time 3
+//! cd benchmarks/candle && cargo bench -- --warm-up-time 1 --measurement-time 3
 //! ```
 
 use std::hint::black_box;
@@ -52,7 +52,7 @@ const TAU_Q: f64 = 0.1;
 const TAU_PARAM: f64 = 0.001;
 const CLIP: f64 = 10.0;
 
-/// FLOPs of the update's products in the K-pass form (as `benches/update.rs`'s
+/// FLOPs of the update's products in the K-pass form (as `crates/pamdp-deep/benches/update.rs`'s
 /// `pdqn_update_flops` counts them, 8 959 488): per row and layer `in·out` multiply-adds, ×2; Q
 /// passes over `K·B` rows, parameter network passes over `B` rows.
 fn update_flops() -> u64 {
