@@ -1,13 +1,17 @@
 //! One eNAC regression (`EnacBatch::natural_gradient`, N = 50 rollouts) at the three sizes of the
-//! experiments, and one softmax decision (`softmax::select`) of each rule.
+//! experiments; the QR of a wide regression's Ψᵀ with Q applied to one vector, by
+//! [`HouseholderQr`] and by nalgebra's `QR` (which must form Q first); and one softmax decision
+//! (`softmax::select`) of each rule.
 //!
 //! Run with `cargo bench -p pamdp-linear --bench enac`.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{DMatrix, DVector};
 use pamdp_core::seed::rng_from_seed;
 use pamdp_linear::enac::{BaselineFeatures, EnacBatch, NUMPY_RCOND};
+use pamdp_linear::householder::HouseholderQr;
 use pamdp_linear::softmax::{SoftmaxRule, select};
 use rand::RngExt;
 
@@ -42,6 +46,27 @@ fn natural_gradient(c: &mut Criterion) {
     group.finish();
 }
 
+/// Factor Ψᵀ (columns × 50, entries in [−1, 1]) and apply Q to a 50-vector, as the wide solve
+/// does: our reflectors against nalgebra's `qr()` then `q() · z`.
+fn wide_qr(c: &mut Criterion) {
+    let mut group = c.benchmark_group("lstsq/wide-qr-50-rows");
+    for (name, cols) in [("platform-544-columns", 544), ("goal-3188-columns", 3188)] {
+        let mut rng = rng_from_seed(5);
+        let data: Vec<f64> = (0..cols * 50).map(|_| 2.0 * rng.random::<f64>() - 1.0).collect();
+        let z: Vec<f64> = (0..50).map(|i| f64::from(i) - 25.0).collect();
+        group.bench_function(format!("householder/{name}"), |b| {
+            b.iter(|| HouseholderQr::new(black_box(data.clone()), cols, 50).q_times(&z))
+        });
+        group.bench_function(format!("nalgebra/{name}"), |b| {
+            b.iter(|| {
+                let qr = DMatrix::from_column_slice(cols, 50, black_box(&data)).qr();
+                qr.q() * DVector::from_column_slice(&z)
+            })
+        });
+    }
+    group.finish();
+}
+
 fn softmax_select(c: &mut Criterion) {
     let mut group = c.benchmark_group("softmax/select-3-actions");
     let q = [0.4, 1.3, -0.2];
@@ -57,5 +82,5 @@ fn softmax_select(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, natural_gradient, softmax_select);
+criterion_group!(benches, natural_gradient, wide_qr, softmax_select);
 criterion_main!(benches);

@@ -11,7 +11,7 @@
 //! * the two policy tiers: [`softmax`] (π^d over the preferences `ω_b · φ(s)`) and [`gaussian`]
 //!   (π^a_θ(x|s) = N(θ_aᵀψ_a(s), Σ_a)), joined in [`agent::LinearAgent`];
 //! * learning: [`linear_q`], [`traces`] and [`sarsa_lambda`] (Q-LEARN), [`enac`] (P-UPDATE,
-//!   with its least-squares solver [`lstsq`]);
+//!   with its least-squares solver [`lstsq`] and the QR of wide problems, [`householder`]);
 //! * algorithms: [`qpamdp`] (Q-PAMDP(k)), [`direct_enac`] and [`fixed_sarsa`] (the baselines),
 //!   each a schedule advanced one episode at a time; [`budget`] decides where a run ends;
 //! * [`learner::LinearLearner`]: a preset as a [`pamdp_core::Learner`], with its complete,
@@ -26,6 +26,7 @@ mod episode;
 pub mod fixed_sarsa;
 pub mod fourier;
 pub mod gaussian;
+pub mod householder;
 pub mod learner;
 pub mod linear_q;
 pub mod lstsq;

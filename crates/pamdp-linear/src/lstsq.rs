@@ -8,6 +8,8 @@
 
 use nalgebra::{DMatrix, DVector, SVD};
 
+use crate::householder::HouseholderQr;
+
 /// numpy `pinv`'s default relative cut-off of the singular values.
 pub const NUMPY_RCOND: f64 = 1e-15;
 
@@ -99,7 +101,7 @@ pub fn min_norm_lstsq_svd(
 }
 
 /// pinv(A)·b and the singular values of a wide A (rows < cols), through a Householder QR of Aᵀ
-/// first: `Aᵀ/s = Q·R` with Q (cols × rows) orthonormal columns and R (rows × rows) upper
+/// first ([`HouseholderQr`]: Q is applied, never formed): `Aᵀ/s = Q·R` with Q (cols × rows) orthonormal columns and R (rows × rows) upper
 /// triangular, so `A/s = Rᵀ·Qᵀ`, the singular values of A/s are those of Rᵀ, and
 /// `pinv(A)·b = Q·pinv(Rᵀ)·b / s` (Qᵀ has orthonormal rows). The SVD ([`ThinSvd`], polished)
 /// is then that of the small square Rᵀ: its Jacobi sweeps cost rows³ instead of rows²·cols
@@ -113,20 +115,17 @@ fn wide_pseudo_inverse_times(
     b: &[f64],
     rcond: f64,
 ) -> Result<(Vec<f64>, Vec<f64>), LstsqError> {
-    // A row-major slice is Aᵀ column-major.
-    let mut at = DMatrix::from_column_slice(cols, rows, a);
-    let max = at.amax();
+    let max = a.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
     let scale = if max > 0.0 { max } else { 1.0 };
-    at.unscale_mut(scale);
-    let qr = at.qr();
-    let (q, r) = (qr.q(), qr.r());
-    // R column-major is Rᵀ row-major.
-    let svd = ThinSvd::new(r.as_slice(), rows, rows, true).map_err(|_| LstsqError::SvdFailed { rows, cols })?;
+    // A row-major slice is Aᵀ column-major.
+    let qr = HouseholderQr::new(a.iter().map(|x| x / scale).collect(), cols, rows);
+    // T column-major is Tᵀ row-major.
+    let svd =
+        ThinSvd::new(&qr.triangular_factor(), rows, rows, true).map_err(|_| LstsqError::SvdFailed { rows, cols })?;
     let scaled_sigma = svd.sorted_singular_values();
     let z = svd.pseudo_inverse_times(b, rcond * scaled_sigma[0]);
-    let mut x = q * DVector::from_vec(z);
-    x.unscale_mut(scale);
-    Ok((x.as_slice().to_vec(), scaled_sigma.iter().map(|sigma| scale * sigma).collect()))
+    let x = qr.q_times(&z).into_iter().map(|x| x / scale).collect();
+    Ok((x, scaled_sigma.iter().map(|sigma| scale * sigma).collect()))
 }
 
 /// A thin SVD of a tall or square A (m × n, m ≥ n), through M = A/s: `M·V = B` with V
@@ -179,11 +178,14 @@ impl ThinSvd {
     /// Jacobi sweeps until a sweep rotates nothing; false if that takes too long.
     fn polish(&mut self) -> bool {
         let tolerance = self.m as f64 * f64::EPSILON;
+        // ‖b_j‖², recomputed whenever column j rotates (the same values as computing them afresh
+        // for every pair).
+        let mut norms: Vec<f64> = (0..self.n).map(|j| self.b.column(j).norm_squared()).collect();
         for _ in 0..MAX_JACOBI_SWEEPS {
             let mut rotated = false;
             for p in 0..self.n {
                 for q in p + 1..self.n {
-                    rotated |= self.orthogonalise(p, q, tolerance);
+                    rotated |= self.orthogonalise(p, q, tolerance, &mut norms);
                 }
             }
             if !rotated {
@@ -194,10 +196,10 @@ impl ThinSvd {
     }
 
     /// Rotates columns p < q of B (and of V) to make b_p ⟂ b_q, unless they already are within
-    /// `tolerance` (relative to ‖b_p‖‖b_q‖). Returns whether it rotated.
-    fn orthogonalise(&mut self, p: usize, q: usize, tolerance: f64) -> bool {
-        let (bp, bq) = (self.b.column(p), self.b.column(q));
-        let (alpha, beta, gamma) = (bp.norm_squared(), bq.norm_squared(), bp.dot(&bq));
+    /// `tolerance` (relative to ‖b_p‖‖b_q‖), and then updates their squared norms in `norms`.
+    /// Returns whether it rotated.
+    fn orthogonalise(&mut self, p: usize, q: usize, tolerance: f64, norms: &mut [f64]) -> bool {
+        let (alpha, beta, gamma) = (norms[p], norms[q], self.b.column(p).dot(&self.b.column(q)));
         let negligible = alpha.min(beta) <= self.negligible * self.negligible;
         if negligible || gamma.abs() <= tolerance * (alpha.sqrt() * beta.sqrt()) {
             return false;
@@ -208,6 +210,8 @@ impl ThinSvd {
         let s = c * t;
         rotate_columns(&mut self.b, p, q, c, s);
         rotate_columns(&mut self.v, p, q, c, s);
+        norms[p] = self.b.column(p).norm_squared();
+        norms[q] = self.b.column(q).norm_squared();
         true
     }
 
@@ -249,12 +253,12 @@ fn nalgebra_v(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     v.iter().all(|x| x.is_finite()).then_some(v)
 }
 
-/// Columns (p, q) ← (c·p − s·q, s·p + c·q).
+/// Columns (p, q) ← (c·p − s·q, s·p + c·q), for p < q.
 fn rotate_columns(matrix: &mut DMatrix<f64>, p: usize, q: usize, c: f64, s: f64) {
-    for i in 0..matrix.nrows() {
-        let (xp, xq) = (matrix[(i, p)], matrix[(i, q)]);
-        matrix[(i, p)] = c * xp - s * xq;
-        matrix[(i, q)] = s * xp + c * xq;
+    let rows = matrix.nrows();
+    let (before_q, from_q) = matrix.as_mut_slice().split_at_mut(q * rows);
+    for (xp, xq) in before_q[p * rows..(p + 1) * rows].iter_mut().zip(&mut from_q[..rows]) {
+        (*xp, *xq) = (c * *xp - s * *xq, s * *xp + c * *xq);
     }
 }
 
