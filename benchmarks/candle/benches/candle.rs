@@ -343,13 +343,7 @@ fn mpdqn_platform(c: &mut Criterion) {
     };
     assert_eq!((nets.q.state_dim, nets.q.param_dim(), nets.q.num_actions(), hidden(&nets.q.nets[0])), (S, P, K, H));
     assert_eq!(p.common.batch_size, B);
-    let cfg = PdqnUpdateConfig {
-        gamma: p.common.gamma,
-        tau_q: p.tau_q,
-        tau_param: p.tau_param,
-        clip_grad: p.common.clip_grad as f32,
-        loss: p.param_loss,
-    };
+    let cfg = PdqnUpdateConfig::of(p);
     assert_eq!((cfg.gamma, cfg.tau_q, cfg.tau_param, f64::from(cfg.clip_grad)), (GAMMA, TAU_Q, TAU_PARAM, CLIP));
     let mut update = PdqnUpdate::new(&nets, B);
     let kern = Kernel::best();

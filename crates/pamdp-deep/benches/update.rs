@@ -197,13 +197,7 @@ pub fn pdqn_bench(name: &str) -> PdqnBench {
     let (preset, _, nets) = learner(name);
     let SavedNets::Pdqn(nets) = nets else { panic!("{name} is not a P-DQN-family preset") };
     let (_, p) = preset.algorithm.pdqn().expect("a P-DQN-family preset");
-    let cfg = PdqnUpdateConfig {
-        gamma: p.common.gamma,
-        tau_q: p.tau_q,
-        tau_param: p.tau_param,
-        clip_grad: p.common.clip_grad as f32,
-        loss: p.param_loss,
-    };
+    let cfg = PdqnUpdateConfig::of(p);
     let rows = p.common.batch_size;
     let (ns, np, na) = (nets.q.state_dim, nets.q.param_dim(), nets.q.num_actions());
     let mut rng = rng_from_seed(11);

@@ -211,13 +211,7 @@ impl Brain {
 
     fn from_pdqn(preset: &DeepPreset, nets: PdqnNets) -> Brain {
         let (_, p) = preset.algorithm.pdqn().expect("a P-DQN-family algorithm");
-        let cfg = PdqnUpdateConfig {
-            gamma: p.common.gamma,
-            tau_q: p.tau_q,
-            tau_param: p.tau_param,
-            clip_grad: p.common.clip_grad as f32,
-            loss: p.param_loss,
-        };
+        let cfg = PdqnUpdateConfig::of(p);
         let update = PdqnUpdate::new(&nets, p.common.batch_size);
         Brain::Pdqn {
             param_work: nets.param.work(1),

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::explore::Draws;
 use crate::nets::{PassthroughNet, PassthroughWork, QNet, QWork};
+use crate::preset::PdqnParams;
 use crate::replay::Batch;
 
 /// How the parameter network's objective `J` weighs the Q-values (`docs/deep.md` §5.2); the
@@ -37,6 +38,19 @@ pub struct PdqnUpdateConfig {
     pub clip_grad: f32,
     /// The parameter network's objective.
     pub loss: ParamLoss,
+}
+
+impl PdqnUpdateConfig {
+    /// The update's hyper-parameters in a preset's settings.
+    pub fn of(p: &PdqnParams) -> Self {
+        Self {
+            gamma: p.common.gamma,
+            tau_q: p.tau_q,
+            tau_param: p.tau_param,
+            clip_grad: p.common.clip_grad as f32,
+            loss: p.param_loss,
+        }
+    }
 }
 
 /// The four networks of a P-DQN-family agent and their optimisers.

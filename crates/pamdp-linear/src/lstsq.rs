@@ -101,13 +101,13 @@ pub fn min_norm_lstsq_svd(
 }
 
 /// pinv(A)·b and the singular values of a wide A (rows < cols), through a Householder QR of Aᵀ
-/// first ([`HouseholderQr`]: Q is applied, never formed): `Aᵀ/s = Q·R` with Q (cols × rows) orthonormal columns and R (rows × rows) upper
-/// triangular, so `A/s = Rᵀ·Qᵀ`, the singular values of A/s are those of Rᵀ, and
-/// `pinv(A)·b = Q·pinv(Rᵀ)·b / s` (Qᵀ has orthonormal rows). The SVD ([`ThinSvd`], polished)
-/// is then that of the small square Rᵀ: its Jacobi sweeps cost rows³ instead of rows²·cols
-/// (direct eNAC: 50 × 544 on Platform, 50 × 3188 on Goal). s = max|a_ij| (1 for A = 0) keeps the
-/// reflectors' norms clear of overflow; both steps are backward stable, so the result is that of
-/// the SVD of A itself to working precision.
+/// first ([`HouseholderQr`]: Q is applied, never formed): `Aᵀ/s = Q·T` with Q (cols × rows)
+/// orthonormal columns and T (rows × rows) upper triangular, so `A/s = Tᵀ·Qᵀ`, the singular
+/// values of A/s are those of Tᵀ, and `pinv(A)·b = Q·pinv(Tᵀ)·b / s` (Qᵀ has orthonormal rows).
+/// The SVD ([`ThinSvd`], polished) is then that of the small square Tᵀ: its Jacobi sweeps cost
+/// rows³ instead of rows²·cols (direct eNAC: 50 × 544 on Platform, 50 × 3188 on Goal).
+/// s = max|a_ij| (1 for A = 0) keeps the reflectors' norms clear of overflow; both steps are
+/// backward stable, so the result is that of the SVD of A itself to working precision.
 fn wide_pseudo_inverse_times(
     a: &[f64],
     rows: usize,
