@@ -15,6 +15,8 @@
 //! recomputing only the incomplete runs — each from its last checkpoint, if it has one.
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -82,13 +84,18 @@ pub struct RunRequest {
 }
 
 /// Receives progress reports; called from the worker threads.
+///
+/// For one experiment: `begin`, then `run_finished` for each run, then `end`. For a batch
+/// ([`run_experiments`]): `begin` for every experiment before any run starts, then the runs of
+/// all of them, then one `end`.
 pub trait Progress: Sync {
-    /// The experiment starts: `pending` of its `total` runs are to be computed, each of
+    /// An experiment is scheduled: `pending` of its `total` runs are to be computed, each of
     /// `episodes` training episodes.
     fn begin(&self, name: &str, pending: usize, total: usize, episodes: u64);
-    /// Run `run` finished with `episodes` training episodes in `seconds`.
+    /// Run `run` (of any scheduled experiment) finished with `episodes` training episodes in
+    /// `seconds`.
     fn run_finished(&self, run: usize, episodes: u64, seconds: f64);
-    /// The experiment's runs are done.
+    /// Every scheduled run is done.
     fn end(&self);
     /// Whether the caller wants the experiment stopped (asked before each run and after each
     /// training episode); a stopped experiment returns [`ExperimentError::Interrupted`].
@@ -135,53 +142,160 @@ pub fn run_experiment(
     request: &RunRequest,
     progress: &dyn Progress,
 ) -> Result<RunReport, ExperimentError> {
+    let mut reports = run_experiments(&[(config, dir)], request, progress)?;
+    Ok(reports.remove(0))
+}
+
+/// [`run_experiment`] for several experiments at once, on one pool of `request.jobs` threads:
+/// their pending runs form one queue, taken in order (the first experiment's runs first), so
+/// no thread waits for an experiment's last runs while another experiment has runs to do.
+///
+/// Every experiment is announced to `progress` ([`Progress::begin`]) before the first run
+/// starts, and [`Progress::end`] comes once, after the last. The worker that finishes an
+/// experiment's last run writes its summaries. An experiment's wall time is the stretch from the
+/// end of the previous experiment's summaries (the start, for the first) to the end of its own,
+/// never negative, so that the experiments' times add up to the batch's.
+pub fn run_experiments(
+    experiments: &[(&ResolvedConfig, &Path)],
+    request: &RunRequest,
+    progress: &dyn Progress,
+) -> Result<Vec<RunReport>, ExperimentError> {
     let start = Instant::now();
-    let earlier_seconds = prepare(dir, config, request.force)?;
-    let mut manifest = Manifest::new(config, (request.shard != Shard::ALL).then_some(request.shard));
-    manifest.wall_seconds = earlier_seconds;
-    manifest.write(dir)?;
-    let (skipped, pending): (Vec<usize>, Vec<usize>) =
-        request.shard.runs(config.runs).partition(|&run| is_complete_for(dir, run, request));
-    if request.save_agents {
-        let agents = dir.join("agents");
-        std::fs::create_dir_all(&agents).map_err(|e| ExperimentError::io(agents, e))?;
+    let mut prepared = Vec::with_capacity(experiments.len());
+    for &(config, dir) in experiments {
+        prepared.push(Prepared::new(config, dir, request)?);
     }
-    progress.begin(&config.name, pending.len(), config.runs, config.episodes);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(request.jobs.max(1))
-        .build()
-        .map_err(|e| ExperimentError::Mismatch { path: dir.into(), message: format!("thread pool: {e}") })?;
+    for p in &prepared {
+        progress.begin(&p.config.name, p.pending.len(), p.config.runs, p.config.episodes);
+    }
+    let queue: Vec<(usize, usize)> =
+        prepared.iter().enumerate().flat_map(|(i, p)| p.pending.iter().map(move |&run| (i, run))).collect();
+    // Per experiment: its runs still to finish, and once they have, its summarised runs and
+    // when that was done (seconds since `start`).
+    let remaining: Vec<AtomicUsize> = prepared.iter().map(|p| AtomicUsize::new(p.pending.len())).collect();
+    let summarised: Vec<Mutex<Option<(usize, f64)>>> = prepared.iter().map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(request.jobs.max(1)).build().map_err(|e| {
+        ExperimentError::Mismatch { path: experiments[0].1.into(), message: format!("thread pool: {e}") }
+    })?;
     pool.install(|| {
-        pending.par_iter().try_for_each(|&run| {
-            if progress.cancelled() {
-                return Err(ExperimentError::Interrupted);
-            }
-            let checkpoint = (config.checkpoint_every > 0).then(|| checkpoint_path(dir, run));
-            let out = run_one_until(config, run, checkpoint.as_deref(), &|| progress.cancelled())?;
-            if request.save_agents {
-                out.session.save(&agent_path(dir, run))?;
-            }
-            write_episodes(&episodes_path(dir, run), &out.episodes)?;
-            write_evals(&evals_path(dir, run), &out.evals)?;
-            if let Some(path) = checkpoint {
-                for file in [pamdp_agents::AgentFile::sidecar_path(&path), path] {
-                    if file.is_file() {
-                        std::fs::remove_file(&file).map_err(|e| ExperimentError::io(file, e))?;
+        (0..request.jobs.max(1)).into_par_iter().try_for_each(|_| {
+            while !failed.load(Ordering::SeqCst) {
+                let Some(&(i, run)) = queue.get(next.fetch_add(1, Ordering::SeqCst)) else { break };
+                let p = &prepared[i];
+                // The worker that finishes an experiment's last run summarises it, while the
+                // other workers go on with the next experiment's runs.
+                let done = compute_run(p.config, p.dir, run, request, progress).and_then(|()| {
+                    if remaining[i].fetch_sub(1, Ordering::SeqCst) == 1 {
+                        let complete = summarise_dir(p.dir, p.config)?;
+                        *lock(&summarised[i]) = Some((complete, start.elapsed().as_secs_f64()));
                     }
+                    Ok(())
+                });
+                if done.is_err() {
+                    failed.store(true, Ordering::SeqCst);
                 }
+                done?;
             }
-            progress.run_finished(run, out.episodes.len() as u64, out.seconds);
             Ok::<(), ExperimentError>(())
         })
     })?;
     progress.end();
-    let complete = summarise_dir(dir, config)?;
-    let seconds = start.elapsed().as_secs_f64();
-    manifest.wall_seconds += seconds;
-    manifest.finish();
-    manifest.write(dir)?;
-    let total_seconds = manifest.wall_seconds;
-    Ok(RunReport { computed: pending, skipped, complete, total: config.runs, seconds, total_seconds })
+    let mut frontier = 0.0;
+    let mut reports = Vec::with_capacity(prepared.len());
+    for (p, summarised) in prepared.into_iter().zip(summarised) {
+        let report = match summarised.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
+            Some((complete, end)) => {
+                let charged = (end - frontier).max(0.0);
+                frontier = f64::max(frontier, end);
+                p.finish(charged, complete)?
+            }
+            None => {
+                let complete = summarise_dir(p.dir, p.config)?;
+                p.finish(0.0, complete)?
+            }
+        };
+        reports.push(report);
+    }
+    Ok(reports)
+}
+
+/// The value behind `mutex`, also after a panic elsewhere.
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    mutex.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// An experiment whose directory is ready and whose pending runs are known.
+struct Prepared<'a> {
+    config: &'a ResolvedConfig,
+    dir: &'a Path,
+    manifest: Manifest,
+    skipped: Vec<usize>,
+    pending: Vec<usize>,
+}
+
+impl<'a> Prepared<'a> {
+    /// Checks (or, with `force`, clears) `dir`, writes the manifest and sorts the shard's runs
+    /// into complete and pending.
+    fn new(config: &'a ResolvedConfig, dir: &'a Path, request: &RunRequest) -> Result<Self, ExperimentError> {
+        let earlier_seconds = prepare(dir, config, request.force)?;
+        let mut manifest = Manifest::new(config, (request.shard != Shard::ALL).then_some(request.shard));
+        manifest.wall_seconds = earlier_seconds;
+        manifest.write(dir)?;
+        let (skipped, pending) = request.shard.runs(config.runs).partition(|&run| is_complete_for(dir, run, request));
+        if request.save_agents {
+            let agents = dir.join("agents");
+            std::fs::create_dir_all(&agents).map_err(|e| ExperimentError::io(agents, e))?;
+        }
+        Ok(Self { config, dir, manifest, skipped, pending })
+    }
+
+    /// Writes the finished manifest, `seconds` more wall time spent on the experiment, whose
+    /// summaries cover `complete` runs.
+    fn finish(mut self, seconds: f64, complete: usize) -> Result<RunReport, ExperimentError> {
+        self.manifest.wall_seconds += seconds;
+        self.manifest.finish();
+        self.manifest.write(self.dir)?;
+        Ok(RunReport {
+            computed: self.pending,
+            skipped: self.skipped,
+            complete,
+            total: self.config.runs,
+            seconds,
+            total_seconds: self.manifest.wall_seconds,
+        })
+    }
+}
+
+/// Computes run `run` of `config` into `dir` (from its checkpoint, if there is one) and
+/// reports it to `progress`.
+fn compute_run(
+    config: &ResolvedConfig,
+    dir: &Path,
+    run: usize,
+    request: &RunRequest,
+    progress: &dyn Progress,
+) -> Result<(), ExperimentError> {
+    if progress.cancelled() {
+        return Err(ExperimentError::Interrupted);
+    }
+    let checkpoint = (config.checkpoint_every > 0).then(|| checkpoint_path(dir, run));
+    let out = run_one_until(config, run, checkpoint.as_deref(), &|| progress.cancelled())?;
+    if request.save_agents {
+        out.session.save(&agent_path(dir, run))?;
+    }
+    write_episodes(&episodes_path(dir, run), &out.episodes)?;
+    write_evals(&evals_path(dir, run), &out.evals)?;
+    if let Some(path) = checkpoint {
+        for file in [pamdp_agents::AgentFile::sidecar_path(&path), path] {
+            if file.is_file() {
+                std::fs::remove_file(&file).map_err(|e| ExperimentError::io(file, e))?;
+            }
+        }
+    }
+    progress.run_finished(run, out.episodes.len() as u64, out.seconds);
+    Ok(())
 }
 
 /// Checks that `dir` is empty, absent or holds results of `config`; with `force`, clears

@@ -26,5 +26,7 @@ pub mod summary;
 
 pub use config::{CliOverrides, ExperimentConfig, ResolvedConfig};
 pub use error::ExperimentError;
-pub use experiment::{NoProgress, Progress, RunReport, RunRequest, default_jobs, merge, run_experiment};
+pub use experiment::{
+    NoProgress, Progress, RunReport, RunRequest, default_jobs, merge, run_experiment, run_experiments,
+};
 pub use shard::Shard;

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use pamdp_experiment::{
     CliOverrides, ExperimentError, NoProgress, ResolvedConfig, RunRequest, Shard, merge, run_experiment,
+    run_experiments,
 };
 
 /// A small Q-PAMDP experiment: 4 runs of 2150 Goal episodes (Sarsa, eNAC updates and re-learn
@@ -42,6 +43,33 @@ fn results(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
         files.insert(PathBuf::from(file), std::fs::read(dir.join(file)).unwrap());
     }
     files
+}
+
+#[test]
+fn a_batch_on_one_pool_writes_what_each_experiment_writes_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let first = config();
+    let mut second = config();
+    (second.name, second.runs, second.seed) = ("other".into(), 3, 12);
+    let alone: Vec<PathBuf> = ["first-alone", "second-alone"].iter().map(|d| tmp.path().join(d)).collect();
+    run_experiment(&first, &alone[0], &request(1, Shard::ALL), &NoProgress).unwrap();
+    run_experiment(&second, &alone[1], &request(1, Shard::ALL), &NoProgress).unwrap();
+    let batch: Vec<PathBuf> = ["first", "second"].iter().map(|d| tmp.path().join(d)).collect();
+    let pairs = [(&first, batch[0].as_path()), (&second, batch[1].as_path())];
+    let started = std::time::Instant::now();
+    let reports = run_experiments(&pairs, &request(2, Shard::ALL), &NoProgress).unwrap();
+    let wall = started.elapsed().as_secs_f64();
+    assert_eq!(reports.iter().map(|r| (r.computed.len(), r.complete)).collect::<Vec<_>>(), [(4, 4), (3, 3)]);
+    for (dir, alone) in batch.iter().zip(&alone) {
+        assert_eq!(results(dir), results(alone), "{}", dir.display());
+    }
+    // The experiments' wall times partition the batch's.
+    let charged: f64 = reports.iter().map(|r| r.seconds).sum();
+    assert!(reports.iter().all(|r| r.seconds > 0.0) && charged <= wall, "{charged} s of {wall} s");
+    // Resumed, the batch computes nothing and charges nothing.
+    let again = run_experiments(&pairs, &request(2, Shard::ALL), &NoProgress).unwrap();
+    assert!(again.iter().all(|r| r.computed.is_empty() && r.seconds == 0.0));
+    assert_eq!(results(&batch[1]), results(&alone[1]));
 }
 
 #[test]

@@ -9,20 +9,87 @@
 
 /// `x · y` in sixteen interleaved lanes: enough independent sums to keep the adder busy on long
 /// columns (four lanes leave a dot of 3188 waiting on one chain of additions).
+#[inline(always)]
 fn dot(x: &[f64], y: &[f64]) -> f64 {
     debug_assert_eq!(x.len(), y.len());
-    let mut lanes = [0.0; 16];
+    // Four groups of four lanes, so that wider vectors take a group each.
+    let (mut g0, mut g1, mut g2, mut g3) = ([0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4]);
     let (xc, xr) = x.as_chunks::<16>();
     let (yc, yr) = y.as_chunks::<16>();
     for (a, b) in xc.iter().zip(yc) {
-        for k in 0..16 {
-            lanes[k] += a[k] * b[k];
+        for k in 0..4 {
+            g0[k] += a[k] * b[k];
+            g1[k] += a[4 + k] * b[4 + k];
+            g2[k] += a[8 + k] * b[8 + k];
+            g3[k] += a[12 + k] * b[12 + k];
         }
     }
+    let groups = [g0, g1, g2, g3];
+    let lane = |k: usize| groups[k / 4][k % 4];
     let tail: f64 = xr.iter().zip(yr).map(|(a, b)| a * b).sum();
-    let halves: [f64; 8] = std::array::from_fn(|k| lanes[k] + lanes[k + 8]);
+    let halves: [f64; 8] = std::array::from_fn(|k| lane(k) + lane(k + 8));
     let quarters: [f64; 4] = std::array::from_fn(|k| halves[k] + halves[k + 4]);
     (quarters[0] + quarters[2]) + (quarters[1] + quarters[3]) + tail
+}
+
+/// Reflectors formed together before they are applied to the later columns (see [`factor`]).
+const PANEL: usize = 16;
+
+/// Overwrites the column-major m × n `columns` with T and the reflectors' tails, and `tau`
+/// with their factors (LAPACK `dgeqr2`'s reflectors).
+///
+/// Blocked for the cache: the reflectors are formed [`PANEL`] columns at a time, and each
+/// later column then takes the whole panel's reflectors while it is in cache. Every column
+/// still takes the reflectors one after another, in order, with the same operations, so the
+/// result is bit for bit that of the unblocked algorithm. Compiled also for AVX2 and AVX-512,
+/// chosen at run time: the same sums in the same order on wider vectors (Rust never fuses a
+/// multiply and an add), so the bits do not depend on the CPU either.
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn factor(columns: &mut [f64], m: usize, n: usize, tau: &mut [f64]) {
+    for start in (0..n).step_by(PANEL) {
+        let end = (start + PANEL).min(n);
+        for k in start..end {
+            let (head, tail) = columns.split_at_mut((k + 1) * m);
+            tau[k] = form_reflector(&mut head[k * m + k..]);
+            for later in tail[..(end - k - 1) * m].chunks_exact_mut(m) {
+                reflect(&head[k * m + k + 1..], tau[k], &mut later[k..]);
+            }
+        }
+        let (head, tail) = columns.split_at_mut(end * m);
+        for later in tail.chunks_exact_mut(m) {
+            for k in start..end {
+                reflect(&head[k * m + k + 1..(k + 1) * m], tau[k], &mut later[k..]);
+            }
+        }
+    }
+}
+
+/// Turns `column = (α, x)` into `(β, v)`, the reflector `H = I − τ (1, v)(1, v)ᵀ` that maps it
+/// onto `β e_1`, and returns τ (0, and `column` unchanged, if x = 0: H = I).
+#[inline(always)]
+fn form_reflector(column: &mut [f64]) -> f64 {
+    let alpha = column[0];
+    let below = dot(&column[1..], &column[1..]);
+    if below == 0.0 {
+        return 0.0;
+    }
+    let norm = (alpha * alpha + below).sqrt();
+    let beta = if alpha >= 0.0 { -norm } else { norm };
+    let inverse = 1.0 / (alpha - beta);
+    column[1..].iter_mut().for_each(|x| *x *= inverse);
+    column[0] = beta;
+    (beta - alpha) / beta
+}
+
+/// `target ← H target` for the reflector with tail `v` and factor τ (nothing when τ = 0).
+#[inline(always)]
+fn reflect(v: &[f64], tau: f64, target: &mut [f64]) {
+    if tau == 0.0 {
+        return;
+    }
+    let f = tau * (target[0] + dot(v, &target[1..]));
+    target[0] -= f;
+    target[1..].iter_mut().zip(v).for_each(|(x, &v_i)| *x -= f * v_i);
 }
 
 /// The factorisation `M = Q·T` of a column-major m × n matrix (m ≥ n).
@@ -45,28 +112,7 @@ impl HouseholderQr {
     pub fn new(mut columns: Vec<f64>, m: usize, n: usize) -> Self {
         assert!(m >= n && columns.len() == m * n, "HouseholderQr takes a tall m × n matrix, got {m} × {n}");
         let mut tau = vec![0.0; n];
-        for k in 0..n {
-            let (head, tail) = columns.split_at_mut((k + 1) * m);
-            let column = &mut head[k * m + k..];
-            let alpha = column[0];
-            let below = dot(&column[1..], &column[1..]);
-            if below == 0.0 {
-                continue;
-            }
-            let norm = (alpha * alpha + below).sqrt();
-            let beta = if alpha >= 0.0 { -norm } else { norm };
-            tau[k] = (beta - alpha) / beta;
-            let inverse = 1.0 / (alpha - beta);
-            column[1..].iter_mut().for_each(|x| *x *= inverse);
-            column[0] = beta;
-            let v = &column[1..];
-            for later in tail.chunks_exact_mut(m) {
-                let target = &mut later[k..];
-                let f = tau[k] * (target[0] + dot(v, &target[1..]));
-                target[0] -= f;
-                target[1..].iter_mut().zip(v).for_each(|(x, &v_i)| *x -= f * v_i);
-            }
-        }
+        factor(&mut columns, m, n, &mut tau);
         Self { m, n, factors: columns, tau }
     }
 
@@ -85,14 +131,7 @@ impl HouseholderQr {
         let mut y = vec![0.0; self.m];
         y[..self.n].copy_from_slice(z);
         for k in (0..self.n).rev() {
-            if self.tau[k] == 0.0 {
-                continue;
-            }
-            let v = &self.factors[k * self.m + k + 1..(k + 1) * self.m];
-            let target = &mut y[k..];
-            let f = self.tau[k] * (target[0] + dot(v, &target[1..]));
-            target[0] -= f;
-            target[1..].iter_mut().zip(v).for_each(|(x, &v_i)| *x -= f * v_i);
+            reflect(&self.factors[k * self.m + k + 1..(k + 1) * self.m], self.tau[k], &mut y[k..]);
         }
         y
     }

@@ -91,7 +91,7 @@ pub fn min_norm_lstsq_svd(
     let (x, singular_values) = if rows < cols {
         wide_pseudo_inverse_times(a, rows, cols, b, rcond)?
     } else {
-        let svd = ThinSvd::new(a, rows, cols, true)?;
+        let svd = ThinSvd::new(a, rows, cols, true, rcond)?;
         let singular_values = svd.sorted_singular_values();
         (svd.pseudo_inverse_times(b, rcond * singular_values[0]), singular_values)
     };
@@ -120,8 +120,8 @@ fn wide_pseudo_inverse_times(
     // A row-major slice is Aᵀ column-major.
     let qr = HouseholderQr::new(a.iter().map(|x| x / scale).collect(), cols, rows);
     // T column-major is Tᵀ row-major.
-    let svd =
-        ThinSvd::new(&qr.triangular_factor(), rows, rows, true).map_err(|_| LstsqError::SvdFailed { rows, cols })?;
+    let svd = ThinSvd::new(&qr.triangular_factor(), rows, rows, true, rcond)
+        .map_err(|_| LstsqError::SvdFailed { rows, cols })?;
     let scaled_sigma = svd.sorted_singular_values();
     let z = svd.pseudo_inverse_times(b, rcond * scaled_sigma[0]);
     let x = qr.q_times(&z).into_iter().map(|x| x / scale).collect();
@@ -140,7 +140,12 @@ fn wide_pseudo_inverse_times(
 /// the rotations start from V = I.
 ///
 /// s = max|a_ij| (no overflow or underflow in the squared norms). Columns of B with norm
-/// ≤ ε²·‖M‖_F are pure round-off: they are not rotated and count as σ = 0.
+/// ≤ ε²·‖M‖_F are pure round-off: they are not rotated and count as σ = 0. Columns at or below
+/// the pseudo-inverse's cut-off (rcond times the largest column norm after the warm start) are
+/// not rotated either, and the pseudo-inverse leaves them out: they would be cut off anyway, and
+/// the rotations among such columns — most of a rank-deficient eNAC matrix's, sweep after sweep —
+/// change nothing above it. Leaving them unrotated perturbs M by no more than they weigh, below
+/// the cut-off, so the decomposition stays backward stable at that level.
 struct ThinSvd {
     /// m, the rows of M.
     m: usize,
@@ -154,6 +159,9 @@ struct ThinSvd {
     scale: f64,
     /// Column norms up to this are treated as 0 (ε²·‖M‖_F).
     negligible: f64,
+    /// Columns with norms up to this are neither rotated nor used by the pseudo-inverse: the
+    /// larger of `negligible` and rcond times the largest column norm of the starting B.
+    frozen: f64,
 }
 
 /// The most Jacobi sweeps before the polish is declared failed (it converges in a few).
@@ -161,8 +169,9 @@ const MAX_JACOBI_SWEEPS: usize = 60;
 
 impl ThinSvd {
     /// The decomposition of the row-major `rows × cols` matrix `a` (rows ≥ cols), the Jacobi
-    /// rotations starting from nalgebra's V when `warm_start`, else from V = I.
-    fn new(a: &[f64], rows: usize, cols: usize, warm_start: bool) -> Result<Self, LstsqError> {
+    /// rotations starting from nalgebra's V when `warm_start`, else from V = I, for a
+    /// pseudo-inverse with relative cut-off `rcond`.
+    fn new(a: &[f64], rows: usize, cols: usize, warm_start: bool, rcond: f64) -> Result<Self, LstsqError> {
         debug_assert!(rows >= cols, "ThinSvd takes a tall or square matrix, got {rows} × {cols}");
         let mut m = DMatrix::from_row_slice(rows, cols, a);
         let max = m.amax();
@@ -171,7 +180,10 @@ impl ThinSvd {
         let (m_rows, n) = m.shape();
         let v = warm_start.then(|| nalgebra_v(&m)).flatten().unwrap_or_else(|| DMatrix::identity(n, n));
         let negligible = f64::EPSILON * f64::EPSILON * m.norm();
-        let mut svd = Self { m: m_rows, n, b: &m * &v, v, scale, negligible };
+        let b = &m * &v;
+        let largest = b.column_iter().map(|column| column.norm()).fold(0.0, f64::max);
+        let frozen = negligible.max(rcond * largest);
+        let mut svd = Self { m: m_rows, n, b, v, scale, negligible, frozen };
         if svd.polish() { Ok(svd) } else { Err(LstsqError::SvdFailed { rows, cols }) }
     }
 
@@ -195,13 +207,16 @@ impl ThinSvd {
         false
     }
 
-    /// Rotates columns p < q of B (and of V) to make b_p ⟂ b_q, unless they already are within
-    /// `tolerance` (relative to ‖b_p‖‖b_q‖), and then updates their squared norms in `norms`.
-    /// Returns whether it rotated.
+    /// Rotates columns p < q of B (and of V) to make b_p ⟂ b_q, unless either is frozen or
+    /// they already are within `tolerance` (relative to ‖b_p‖‖b_q‖), and then updates their
+    /// squared norms in `norms`. Returns whether it rotated.
     fn orthogonalise(&mut self, p: usize, q: usize, tolerance: f64, norms: &mut [f64]) -> bool {
-        let (alpha, beta, gamma) = (norms[p], norms[q], self.b.column(p).dot(&self.b.column(q)));
-        let negligible = alpha.min(beta) <= self.negligible * self.negligible;
-        if negligible || gamma.abs() <= tolerance * (alpha.sqrt() * beta.sqrt()) {
+        let (alpha, beta) = (norms[p], norms[q]);
+        if alpha.min(beta) <= self.frozen * self.frozen {
+            return false;
+        }
+        let gamma = self.b.column(p).dot(&self.b.column(q));
+        if gamma.abs() <= tolerance * (alpha.sqrt() * beta.sqrt()) {
             return false;
         }
         let zeta = (beta - alpha) / (2.0 * gamma);
@@ -228,14 +243,14 @@ impl ThinSvd {
         sigma
     }
 
-    /// pinv(A)·rhs keeping the singular values `σ > cutoff`: with M = A/s,
-    /// `Σ_j v_j (b_j·rhs)/σ_j²/s`, σ_j those of M.
+    /// pinv(A)·rhs keeping the singular values `σ > cutoff` of the columns that are not
+    /// frozen: with M = A/s, `Σ_j v_j (b_j·rhs)/σ_j²/s`, σ_j those of M.
     fn pseudo_inverse_times(&self, rhs: &[f64], cutoff: f64) -> Vec<f64> {
         let rhs = DVector::from_column_slice(rhs);
         let mut x = DVector::zeros(self.n);
         for j in 0..self.n {
             let sigma = self.scaled_singular_value(j);
-            if self.scale * sigma > cutoff {
+            if self.scale * sigma > cutoff && sigma > self.frozen {
                 x.axpy(self.b.column(j).dot(&rhs) / sigma / sigma, &self.v.column(j), 1.0);
             }
         }
@@ -348,8 +363,8 @@ mod tests {
         let square = [a[0], a[1], a[2], a[5], a[6], a[7], a[10], a[11], a[12]];
         for (rows, cols, data) in [(5, 3, transpose(&a, 3, 5)), (3, 3, square.to_vec())] {
             let b: Vec<f64> = (0..rows).map(|i| i as f64 - 0.7).collect();
-            let warm = ThinSvd::new(&data, rows, cols, true).unwrap();
-            let cold = ThinSvd::new(&data, rows, cols, false).unwrap();
+            let warm = ThinSvd::new(&data, rows, cols, true, NUMPY_RCOND).unwrap();
+            let cold = ThinSvd::new(&data, rows, cols, false, NUMPY_RCOND).unwrap();
             let (sw, sc) = (warm.sorted_singular_values(), cold.sorted_singular_values());
             assert_relative_eq!(sw.as_slice(), sc.as_slice(), epsilon = 1e-14);
             assert!(sw[1] > 1.0 && sw[2] < 1e-15, "rank 2: {sw:?}");

@@ -253,14 +253,8 @@ impl SarsaLambda {
             }
             _ => None,
         };
-        self.traces.decay_and_accumulate(decay, t.action, t.phi);
         let step = self.alpha * delta;
-        let n = self.inv_nu.len();
-        for (w, e) in q.omega_mut().chunks_exact_mut(n).zip(self.traces.all().chunks_exact(n)) {
-            for ((w, e), inv_nu) in w.iter_mut().zip(e).zip(&self.inv_nu) {
-                *w += step * e * inv_nu;
-            }
-        }
+        self.traces.decay_accumulate_and_apply(decay, t.action, t.phi, q.omega_mut(), step, &self.inv_nu);
         Ok(UpdateInfo { delta, alpha: self.alpha, bound: bounded })
     }
 

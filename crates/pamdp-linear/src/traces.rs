@@ -28,6 +28,35 @@ impl AccumulatingTraces {
         }
     }
 
+    /// [`AccumulatingTraces::decay_and_accumulate`] and then `ω_b ← ω_b + step · e_b · s` for
+    /// every action b (s elementwise, action-major ω like the traces), in one pass over the
+    /// traces: each element is decayed, accumulated and applied with the same operations as
+    /// the two steps one after the other, so the results are bit for bit theirs.
+    pub fn decay_accumulate_and_apply(
+        &mut self,
+        decay: f64,
+        a: usize,
+        phi: &[f64],
+        omega: &mut [f64],
+        step: f64,
+        s: &[f64],
+    ) {
+        let n = self.n_features;
+        for (b, (e, w)) in self.e.chunks_exact_mut(n).zip(omega.chunks_exact_mut(n)).enumerate() {
+            if b == a {
+                for (((e, w), p), s) in e.iter_mut().zip(w.iter_mut()).zip(phi).zip(s) {
+                    *e = *e * decay + p;
+                    *w += step * *e * s;
+                }
+            } else {
+                for ((e, w), s) in e.iter_mut().zip(w.iter_mut()).zip(s) {
+                    *e *= decay;
+                    *w += step * *e * s;
+                }
+            }
+        }
+    }
+
     /// `e_b`.
     pub fn trace(&self, b: usize) -> &[f64] {
         &self.e[b * self.n_features..(b + 1) * self.n_features]
@@ -57,5 +86,25 @@ mod tests {
         assert_eq!(e.trace(1), &[4.0, 4.0]);
         e.clear();
         assert!(e.all().iter().all(|v| *v == 0.0));
+    }
+
+    #[test]
+    fn the_fused_update_matches_the_two_steps() {
+        let (mut fused, mut apart) = (AccumulatingTraces::zeros(3, 5), AccumulatingTraces::zeros(3, 5));
+        let s = [0.5, 0.25, 1.0, 2.0, 0.125];
+        let (mut w_fused, mut w_apart) = (vec![0.1; 15], vec![0.1; 15]);
+        for (step, a) in [(0.3, 1), (-0.7, 1), (1.1, 2), (0.01, 0)] {
+            let phi: Vec<f64> = (0..5).map(|i| (i as f64 * 0.37 + step).cos()).collect();
+            fused.decay_accumulate_and_apply(0.9, a, &phi, &mut w_fused, step, &s);
+            apart.decay_and_accumulate(0.9, a, &phi);
+            for (i, (w, e)) in w_apart.iter_mut().zip(apart.all()).enumerate() {
+                *w += step * e * s[i % 5];
+            }
+        }
+        assert_eq!(fused, apart);
+        assert_eq!(
+            w_fused.iter().map(|w| w.to_bits()).collect::<Vec<_>>(),
+            w_apart.iter().map(|w| w.to_bits()).collect::<Vec<_>>()
+        );
     }
 }

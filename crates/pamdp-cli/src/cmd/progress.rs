@@ -1,5 +1,5 @@
-//! Progress of an experiment: a bar on a terminal (runs done, episodes per second, ETA), plain
-//! periodic log lines otherwise (CI, files).
+//! Progress of an experiment, or of a batch of them: a bar on a terminal (runs done, episodes
+//! per second, ETA), plain periodic log lines otherwise (CI, files).
 
 use std::io::IsTerminal;
 use std::sync::Mutex;
@@ -16,6 +16,8 @@ pub struct Reporter {
 
 struct State {
     bar: Option<ProgressBar>,
+    /// The experiments scheduled since the last `end`.
+    experiments: usize,
     name: String,
     done: usize,
     pending: usize,
@@ -35,6 +37,7 @@ impl Reporter {
             terminal: std::io::stderr().is_terminal(),
             state: Mutex::new(State {
                 bar: None,
+                experiments: 0,
                 name: String::new(),
                 done: 0,
                 pending: 0,
@@ -74,18 +77,26 @@ impl State {
 impl Progress for Reporter {
     fn begin(&self, name: &str, pending: usize, total: usize, episodes: u64) {
         let mut s = self.lock();
-        let now = Instant::now();
-        (s.name, s.done, s.pending, s.episodes, s.start, s.last_line) = (name.to_owned(), 0, pending, 0, now, now);
         eprintln!("{name}: {pending} of {total} runs to compute, {episodes} training episodes each");
-        if self.terminal && pending > 0 {
-            let bar = ProgressBar::new(pending as u64);
-            let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} runs · {msg} · ETA {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> ");
-            bar.set_style(style);
-            bar.set_prefix(name.to_owned());
-            s.bar = Some(bar);
+        if s.experiments == 0 {
+            let now = Instant::now();
+            (s.name, s.done, s.pending, s.episodes, s.start, s.last_line) = (name.to_owned(), 0, 0, 0, now, now);
         }
+        s.experiments += 1;
+        s.pending += pending;
+        if s.experiments > 1 {
+            s.name = format!("{} experiments", s.experiments);
+        }
+        if !self.terminal || s.pending == 0 {
+            return;
+        }
+        let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} runs · {msg} · ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
+        let (length, prefix) = (s.pending as u64, s.name.clone());
+        let bar = s.bar.get_or_insert_with(|| ProgressBar::new(0).with_style(style));
+        bar.set_length(length);
+        bar.set_prefix(prefix);
     }
 
     fn run_finished(&self, _run: usize, episodes: u64, _seconds: f64) {
@@ -104,6 +115,7 @@ impl Progress for Reporter {
 
     fn end(&self) {
         let mut s = self.lock();
+        s.experiments = 0;
         if let Some(bar) = s.bar.take() {
             bar.finish_and_clear();
         }

@@ -8,9 +8,12 @@ use super::constants::{
 };
 use super::observation::{GYM_OBS_DIM, ORIGINAL_OBS_DIM, basic_features, gym_observation};
 use super::params::PlatformParams;
-use super::physics::{advance, enemy_update, fall, ground_bound, jump_to, run};
+use super::physics::{FrameDraws, advance, enemy_update, fall, ground_bound, jump_to, run};
 use super::state::{PlatformState, STATE_DIM};
-use super::world::{FLOOR_Y, PLATFORMS, RIGHT_BOUND, colliding, decollide, on_platforms, touches_enemy};
+use super::world::{
+    ENEMY_BAND, FLOOR_Y, PLATFORM_BAND, PLATFORMS, RIGHT_BOUND, colliding, decollide, on_platforms, touches_enemy,
+    within,
+};
 use crate::recorder::FrameRecorder;
 use crate::variant::Variant;
 
@@ -180,54 +183,75 @@ impl<N: Noise> PlatformEnv<N> {
             Variant::Original => p,
         }
     }
+}
 
-    /// One simulator frame (`docs/domains.md` §2.7); returns the reward and, if it ended, how.
-    #[inline]
-    fn frame(&mut self, action: usize, p: f64, xpos: f64) -> (f64, Option<PlatformOutcome>) {
-        let PlatformState { pos, vel, enemies } = &mut self.state;
-        // The reference tests this twice, before and after the action; the action changes only
-        // the velocity, so both tests agree.
-        let grounded = on_platforms(*pos);
-        if grounded {
-            match action {
-                RUN => run(&mut self.noise, vel, p),
-                HOP => jump_to(&mut self.noise, vel, p, HOP_DY, HOP_DEV),
-                _ => jump_to(&mut self.noise, vel, p, LEAP_DY, LEAP_DEV),
-            }
-            ground_bound(vel);
-        } else {
-            fall(&mut self.noise, vel);
+/// One simulator frame (`docs/domains.md` §2.7) of `state`, the player `grounded` (standing on a
+/// platform) at its start; returns how the episode ended, if it did.
+///
+/// A free function on a copy of the state, so that the frame loop keeps it in registers.
+#[inline]
+fn frame<N: Noise>(
+    state: &mut PlatformState,
+    noise: &mut N,
+    grounded: bool,
+    action: usize,
+    p: f64,
+) -> Option<PlatformOutcome> {
+    let PlatformState { pos, vel, enemies } = state;
+    let (dy0, dev) = if action == HOP { (HOP_DY, HOP_DEV) } else { (LEAP_DY, LEAP_DEV) };
+    let draws = FrameDraws::draw(noise, grounded && action != RUN && dev > 0.0);
+    // The reference tests `grounded` twice, before and after the action; the action changes
+    // only the velocity, so both tests agree.
+    if grounded {
+        match action {
+            RUN => run(vel, p, draws.player),
+            _ => jump_to(vel, p, dy0, dev, draws.jitter, draws.player),
         }
-        let active = usize::from(pos.x > PLATFORMS[1].pos.x);
-        advance(pos, vel);
-        let enemy = &mut enemies[active];
-        enemy_update(&mut self.noise, &mut enemy.x, &mut enemy.dx, &PLATFORMS[active]);
+        ground_bound(vel);
+    } else {
+        fall(vel, draws.player);
+    }
+    // The enemy of the player's platform patrols; one branch per platform keeps each patrol's
+    // bounds constant.
+    let past_platform_two = pos.x > PLATFORMS[1].pos.x;
+    advance(pos, vel);
+    let [first, second] = enemies;
+    if past_platform_two {
+        enemy_update(&mut second.x, &mut second.dx, &PLATFORMS[1], draws.enemy);
+    } else {
+        enemy_update(&mut first.x, &mut first.dx, &PLATFORMS[0], draws.enemy);
+    }
+    // Outside the bands no platform or enemy can be touched: most airborne frames test nothing.
+    if within(PLATFORM_BAND, pos.y) {
         for plat in &PLATFORMS {
             if colliding(*pos, plat.pos, plat.size) {
                 decollide(pos, vel, plat);
                 vel.x = 0.0;
             }
         }
-        let mut reward = (pos.x - xpos) / TOTAL_WIDTH;
-        let fell = pos.y < FLOOR_Y;
-        let hit = [0, 1].map(|i| touches_enemy(*pos, enemies[i].x));
-        let right = pos.x >= RIGHT_BOUND;
-        let outcome = if right {
-            reward = (RIGHT_BOUND - xpos) / TOTAL_WIDTH;
-            Some(PlatformOutcome::Goal)
-        } else if hit[0] {
-            Some(PlatformOutcome::Enemy1)
-        } else if hit[1] {
-            Some(PlatformOutcome::Enemy2)
-        } else if fell && pos.x < PLATFORMS[1].pos.x {
-            Some(PlatformOutcome::Gap1)
-        } else if fell {
-            Some(PlatformOutcome::Gap2)
-        } else {
-            None
-        };
-        (reward, outcome)
     }
+    let fell = pos.y < FLOOR_Y;
+    let near_enemies = within(ENEMY_BAND, pos.y);
+    if pos.x >= RIGHT_BOUND {
+        Some(PlatformOutcome::Goal)
+    } else if near_enemies && touches_enemy(*pos, enemies[0].x) {
+        Some(PlatformOutcome::Enemy1)
+    } else if near_enemies && touches_enemy(*pos, enemies[1].x) {
+        Some(PlatformOutcome::Enemy2)
+    } else if fell && pos.x < PLATFORMS[1].pos.x {
+        Some(PlatformOutcome::Gap1)
+    } else if fell {
+        Some(PlatformOutcome::Gap2)
+    } else {
+        None
+    }
+}
+
+/// A decision's reward: the x displacement over the level's length, counted only up to the
+/// goal's x when it reached the goal.
+fn decision_reward(xpos: f64, state: &PlatformState, outcome: Option<PlatformOutcome>) -> f64 {
+    let x = if outcome == Some(PlatformOutcome::Goal) { RIGHT_BOUND } else { state.pos.x };
+    (x - xpos) / TOTAL_WIDTH
 }
 
 impl<N: Noise> Env for PlatformEnv<N> {
@@ -266,21 +290,25 @@ impl<N: Noise> Env for PlatformEnv<N> {
         self.recorder.clear();
         let mut frames = 0;
         let mut remaining = RUN_SECONDS;
-        let (reward, mut outcome) = loop {
-            let (reward, outcome) = self.frame(action.index, p, xpos);
-            let state = &self.state;
+        let mut state = self.state;
+        let mut grounded = on_platforms(state.pos);
+        let mut outcome = loop {
+            let outcome = frame(&mut state, &mut self.noise, grounded, action.index, p);
             self.recorder.push(|| state.to_raw());
             frames += 1;
+            grounded = on_platforms(state.pos);
             let running = if action.index == RUN {
                 remaining -= DT;
                 remaining > 0.0
             } else {
-                !on_platforms(self.state.pos)
+                !grounded
             };
             if outcome.is_some() || !running {
-                break (reward, outcome);
+                break outcome;
             }
         };
+        let reward = decision_reward(xpos, &state, outcome);
+        self.state = state;
         self.steps += 1;
         let truncated = outcome.is_none() && self.params.max_steps == Some(self.steps);
         if truncated {

@@ -49,6 +49,29 @@ impl Platform {
     }
 }
 
+/// The heights strictly between which the player can overlap a platform: below the highest top
+/// and above the lowest bottom less the player's height. Outside, no platform is touched.
+pub const PLATFORM_BAND: (f64, f64) = {
+    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut i = 0;
+    while i < PLATFORMS.len() {
+        let (bottom, top) = (PLATFORMS[i].pos.y - PLAYER_SIZE.y, PLATFORMS[i].pos.y + PLATFORMS[i].size.y);
+        low = if bottom < low { bottom } else { low };
+        high = if top > high { top } else { high };
+        i += 1;
+    }
+    (low, high)
+};
+
+/// The heights strictly between which the player can touch an enemy.
+pub const ENEMY_BAND: (f64, f64) = (ENEMY_Y - PLAYER_SIZE.y, ENEMY_Y + ENEMY_SIZE.y);
+
+/// Whether `y` lies strictly inside `band`.
+#[inline]
+pub fn within(band: (f64, f64), y: f64) -> bool {
+    band.0 < y && y < band.1
+}
+
 /// Whether the player's box overlaps the box at `pos` of `size` (strict inequalities).
 #[inline]
 pub fn colliding(player: Vec2, pos: Vec2, size: Vec2) -> bool {
@@ -70,10 +93,24 @@ pub fn on_platform(player: Vec2, plat: &Platform) -> bool {
     player.y - plat.pos.y == plat.size.y && -PLAYER_SIZE.x <= dx && dx <= plat.size.x
 }
 
-/// Whether the player stands on any platform.
+/// Heights well around every platform's top (1 below the lowest, 1 above the highest): a
+/// player standing on a platform is inside, so outside it stands on none.
+const STANDING_BAND: (f64, f64) = {
+    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut i = 0;
+    while i < PLATFORMS.len() {
+        let top = PLATFORMS[i].pos.y + PLATFORMS[i].size.y;
+        low = if top < low { top } else { low };
+        high = if top > high { top } else { high };
+        i += 1;
+    }
+    (low - 1.0, high + 1.0)
+};
+
+/// Whether the player stands on any platform (one height test for an airborne player).
 #[inline]
 pub fn on_platforms(player: Vec2) -> bool {
-    PLATFORMS.iter().any(|plat| on_platform(player, plat))
+    within(STANDING_BAND, player.y) && PLATFORMS.iter().any(|plat| on_platform(player, plat))
 }
 
 /// Pushes a player that overlaps `plat` out along the axis of the smaller penetration,
@@ -140,6 +177,20 @@ mod tests {
         let (mut pos, mut vel) = (Vec2::new(470.0, 20.0), Vec2::new(50.0, -10.0));
         decollide(&mut pos, &mut vel, &PLATFORMS[1]);
         assert_eq!((pos, vel), (Vec2::new(455.0, 20.0), Vec2::new(0.0, -10.0)));
+    }
+
+    #[test]
+    fn contact_is_possible_only_inside_the_bands() {
+        assert_eq!(PLATFORM_BAND, (-30.0, 40.0));
+        assert_eq!(ENEMY_BAND, (10.0, 70.0));
+        for y in [-30.0, 40.0, 55.0, -100.0] {
+            assert!(!within(PLATFORM_BAND, y));
+            assert!(PLATFORMS.iter().all(|p| !colliding(Vec2::new(p.pos.x + 1.0, y), p.pos, p.size)), "y = {y}");
+        }
+        for y in [10.0, 70.0, 0.0] {
+            assert!(!within(ENEMY_BAND, y) && !touches_enemy(Vec2::new(100.0, y), 100.0), "y = {y}");
+        }
+        assert!(within(ENEMY_BAND, 10.5) && touches_enemy(Vec2::new(100.0, 10.5), 100.0));
     }
 
     #[test]
