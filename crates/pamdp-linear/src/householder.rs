@@ -12,22 +12,23 @@
 #[inline(always)]
 fn dot(x: &[f64], y: &[f64]) -> f64 {
     debug_assert_eq!(x.len(), y.len());
-    // Four groups of four lanes, so that wider vectors take a group each.
-    let (mut g0, mut g1, mut g2, mut g3) = ([0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4]);
+    let mut lanes = [0.0; 16];
     let (xc, xr) = x.as_chunks::<16>();
     let (yc, yr) = y.as_chunks::<16>();
     for (a, b) in xc.iter().zip(yc) {
-        for k in 0..4 {
-            g0[k] += a[k] * b[k];
-            g1[k] += a[4 + k] * b[4 + k];
-            g2[k] += a[8 + k] * b[8 + k];
-            g3[k] += a[12 + k] * b[12 + k];
+        for k in 0..16 {
+            lanes[k] += a[k] * b[k];
         }
     }
-    let groups = [g0, g1, g2, g3];
-    let lane = |k: usize| groups[k / 4][k % 4];
     let tail: f64 = xr.iter().zip(yr).map(|(a, b)| a * b).sum();
-    let halves: [f64; 8] = std::array::from_fn(|k| lane(k) + lane(k + 8));
+    sum_lanes(&lanes, tail)
+}
+
+/// The sixteen lanes of [`dot`] summed pairwise, then `tail`. Kept out of line: inlined, this
+/// tree of pairs leads LLVM to vectorise the lanes' loop two at a time, whatever the vector width.
+#[inline(never)]
+fn sum_lanes(lanes: &[f64; 16], tail: f64) -> f64 {
+    let halves: [f64; 8] = std::array::from_fn(|k| lanes[k] + lanes[k + 8]);
     let quarters: [f64; 4] = std::array::from_fn(|k| halves[k] + halves[k + 4]);
     (quarters[0] + quarters[2]) + (quarters[1] + quarters[3]) + tail
 }
