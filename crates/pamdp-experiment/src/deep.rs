@@ -13,7 +13,7 @@ use serde::Deserialize;
 use crate::config::{CliOverrides, ResolvedConfig};
 use crate::deep_report::write_deep_report;
 use crate::error::ExperimentError;
-use crate::experiment::{Progress, RunRequest, episodes_path, evals_path, is_complete, run_experiments};
+use crate::experiment::{Progress, RunRequest, episodes_path, evals_path, is_complete, run_suite};
 use crate::figures::{MethodCurves, PlotMetric};
 use crate::manifest::Manifest;
 use crate::plot::{Curve, Figure, draw};
@@ -209,9 +209,7 @@ pub fn reproduce_deep(request: &DeepRequest, progress: &dyn Progress) -> Result<
     let configs = deep_configs(request.quick)?;
     if !request.report_only {
         let run = RunRequest { jobs: request.jobs, shard: request.shard, force: request.force, save_agents: false };
-        let dirs: Vec<PathBuf> = configs.iter().map(|config| request.out.join(&config.name)).collect();
-        let batch: Vec<(&ResolvedConfig, &Path)> = configs.iter().zip(&dirs).map(|(c, d)| (c, d.as_path())).collect();
-        run_experiments(&batch, &run, progress)?;
+        run_suite(&configs, &request.out, &run, progress)?;
         if request.shard != Shard::ALL {
             return Ok(None);
         }

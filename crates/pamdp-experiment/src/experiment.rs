@@ -177,7 +177,8 @@ pub fn run_experiments(
     let next = AtomicUsize::new(0);
     let failed = AtomicBool::new(false);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(request.jobs.max(1)).build().map_err(|e| {
-        ExperimentError::Mismatch { path: experiments[0].1.into(), message: format!("thread pool: {e}") }
+        let path = experiments.first().map(|&(_, dir)| dir.to_path_buf()).unwrap_or_default();
+        ExperimentError::Mismatch { path, message: format!("thread pool: {e}") }
     })?;
     pool.install(|| {
         (0..request.jobs.max(1)).into_par_iter().try_for_each(|_| {
@@ -219,6 +220,18 @@ pub fn run_experiments(
         reports.push(report);
     }
     Ok(reports)
+}
+
+/// [`run_experiments`] for a suite of configs, each into `out/<its name>`.
+pub(crate) fn run_suite(
+    configs: &[ResolvedConfig],
+    out: &Path,
+    request: &RunRequest,
+    progress: &dyn Progress,
+) -> Result<Vec<RunReport>, ExperimentError> {
+    let dirs: Vec<PathBuf> = configs.iter().map(|config| out.join(&config.name)).collect();
+    let batch: Vec<(&ResolvedConfig, &Path)> = configs.iter().zip(&dirs).map(|(c, d)| (c, d.as_path())).collect();
+    run_experiments(&batch, request, progress)
 }
 
 /// The value behind `mutex`, also after a panic elsewhere.

@@ -11,7 +11,7 @@ use pamdp_domains::Domain;
 
 use crate::config::{CliOverrides, ResolvedConfig};
 use crate::error::ExperimentError;
-use crate::experiment::{Progress, RunRequest, run_experiments};
+use crate::experiment::{Progress, RunRequest, run_suite};
 use crate::figures::{draw_domain_figures, load_curves};
 use crate::report::{ExperimentResult, write_report};
 use crate::shard::Shard;
@@ -87,16 +87,16 @@ fn paper_config(p: &PaperExperiment, quick: bool) -> Result<ResolvedConfig, Expe
 /// the figures and writes `report.md`. Returns the report's path.
 pub fn reproduce(request: &ReproduceRequest, progress: &dyn Progress) -> Result<PathBuf, ExperimentError> {
     let run_request = RunRequest { jobs: request.jobs, shard: Shard::ALL, force: request.force, save_agents: false };
-    let configs = PAPER.iter().map(|paper| paper_config(paper, request.quick)).collect::<Result<Vec<_>, _>>()?;
-    let dirs: Vec<PathBuf> = configs.iter().map(|config| request.out.join(&config.name)).collect();
-    let batch: Vec<(&ResolvedConfig, &Path)> = configs.iter().zip(&dirs).map(|(c, d)| (c, d.as_path())).collect();
-    let reports = run_experiments(&batch, &run_request, progress)?;
+    let configs = paper_configs(request.quick)?;
+    let reports = run_suite(&configs, &request.out, &run_request, progress)?;
     let results: Vec<ExperimentResult> = configs
         .into_iter()
-        .zip(dirs)
         .zip(reports)
         .zip(&PAPER)
-        .map(|(((config, dir), run), paper)| ExperimentResult { config, dir, published: paper.published, run })
+        .map(|((config, run), paper)| {
+            let dir = request.out.join(&config.name);
+            ExperimentResult { config, dir, published: paper.published, run }
+        })
         .collect();
     for domain in Domain::ALL {
         let of_domain: Vec<&ExperimentResult> =

@@ -162,6 +162,9 @@ struct ThinSvd {
     /// Columns with norms up to this are neither rotated nor used by the pseudo-inverse: the
     /// larger of `negligible` and rcond times the largest column norm of the starting B.
     frozen: f64,
+    /// ‖b_j‖², recomputed whenever column j rotates (the same values as computing them afresh
+    /// for every pair).
+    norms: Vec<f64>,
 }
 
 /// The most Jacobi sweeps before the polish is declared failed (it converges in a few).
@@ -181,23 +184,20 @@ impl ThinSvd {
         let v = warm_start.then(|| nalgebra_v(&m)).flatten().unwrap_or_else(|| DMatrix::identity(n, n));
         let negligible = f64::EPSILON * f64::EPSILON * m.norm();
         let b = &m * &v;
-        let largest = b.column_iter().map(|column| column.norm()).fold(0.0, f64::max);
-        let frozen = negligible.max(rcond * largest);
-        let mut svd = Self { m: m_rows, n, b, v, scale, negligible, frozen };
+        let norms: Vec<f64> = b.column_iter().map(|column| column.norm_squared()).collect();
+        let frozen = negligible.max(rcond * norms.iter().fold(0.0, |a: f64, &b| a.max(b)).sqrt());
+        let mut svd = Self { m: m_rows, n, b, v, scale, negligible, frozen, norms };
         if svd.polish() { Ok(svd) } else { Err(LstsqError::SvdFailed { rows, cols }) }
     }
 
     /// Jacobi sweeps until a sweep rotates nothing; false if that takes too long.
     fn polish(&mut self) -> bool {
         let tolerance = self.m as f64 * f64::EPSILON;
-        // ‖b_j‖², recomputed whenever column j rotates (the same values as computing them afresh
-        // for every pair).
-        let mut norms: Vec<f64> = (0..self.n).map(|j| self.b.column(j).norm_squared()).collect();
         for _ in 0..MAX_JACOBI_SWEEPS {
             let mut rotated = false;
             for p in 0..self.n {
                 for q in p + 1..self.n {
-                    rotated |= self.orthogonalise(p, q, tolerance, &mut norms);
+                    rotated |= self.orthogonalise(p, q, tolerance);
                 }
             }
             if !rotated {
@@ -209,9 +209,9 @@ impl ThinSvd {
 
     /// Rotates columns p < q of B (and of V) to make b_p ⟂ b_q, unless either is frozen or
     /// they already are within `tolerance` (relative to ‖b_p‖‖b_q‖), and then updates their
-    /// squared norms in `norms`. Returns whether it rotated.
-    fn orthogonalise(&mut self, p: usize, q: usize, tolerance: f64, norms: &mut [f64]) -> bool {
-        let (alpha, beta) = (norms[p], norms[q]);
+    /// squared norms. Returns whether it rotated.
+    fn orthogonalise(&mut self, p: usize, q: usize, tolerance: f64) -> bool {
+        let (alpha, beta) = (self.norms[p], self.norms[q]);
         if alpha.min(beta) <= self.frozen * self.frozen {
             return false;
         }
@@ -225,8 +225,8 @@ impl ThinSvd {
         let s = c * t;
         rotate_columns(&mut self.b, p, q, c, s);
         rotate_columns(&mut self.v, p, q, c, s);
-        norms[p] = self.b.column(p).norm_squared();
-        norms[q] = self.b.column(q).norm_squared();
+        self.norms[p] = self.b.column(p).norm_squared();
+        self.norms[q] = self.b.column(q).norm_squared();
         true
     }
 

@@ -27,17 +27,7 @@ pub const PLATFORMS: [Platform; 3] = {
 pub const RIGHT_BOUND: f64 = PLATFORMS[2].pos.x + PLATFORMS[2].size.x;
 
 /// The player has fallen once its y is below `min(platform y) + 40`.
-pub const FLOOR_Y: f64 = {
-    let mut lowest = HEIGHTS[0];
-    let mut i = 1;
-    while i < HEIGHTS.len() {
-        if HEIGHTS[i] < lowest {
-            lowest = HEIGHTS[i];
-        }
-        i += 1;
-    }
-    lowest + PLATFORM_HEIGHT
-};
+pub const FLOOR_Y: f64 = extremes(HEIGHTS).0 + PLATFORM_HEIGHT;
 
 /// The y of every enemy (they walk on the platforms' top surface).
 pub const ENEMY_Y: f64 = PLATFORM_HEIGHT;
@@ -51,17 +41,8 @@ impl Platform {
 
 /// The heights strictly between which the player can overlap a platform: below the highest top
 /// and above the lowest bottom less the player's height. Outside, no platform is touched.
-pub const PLATFORM_BAND: (f64, f64) = {
-    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut i = 0;
-    while i < PLATFORMS.len() {
-        let (bottom, top) = (PLATFORMS[i].pos.y - PLAYER_SIZE.y, PLATFORMS[i].pos.y + PLATFORMS[i].size.y);
-        low = if bottom < low { bottom } else { low };
-        high = if top > high { top } else { high };
-        i += 1;
-    }
-    (low, high)
-};
+pub const PLATFORM_BAND: (f64, f64) =
+    (extremes(platform_heights(0.0)).0 - PLAYER_SIZE.y, extremes(platform_heights(1.0)).1);
 
 /// The heights strictly between which the player can touch an enemy.
 pub const ENEMY_BAND: (f64, f64) = (ENEMY_Y - PLAYER_SIZE.y, ENEMY_Y + ENEMY_SIZE.y);
@@ -96,16 +77,32 @@ pub fn on_platform(player: Vec2, plat: &Platform) -> bool {
 /// Heights well around every platform's top (1 below the lowest, 1 above the highest): a
 /// player standing on a platform is inside, so outside it stands on none.
 const STANDING_BAND: (f64, f64) = {
+    let (lowest, highest) = extremes(platform_heights(1.0));
+    (lowest - 1.0, highest + 1.0)
+};
+
+/// The smallest and the largest of `values`.
+const fn extremes<const N: usize>(values: [f64; N]) -> (f64, f64) {
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut i = 0;
-    while i < PLATFORMS.len() {
-        let top = PLATFORMS[i].pos.y + PLATFORMS[i].size.y;
-        low = if top < low { top } else { low };
-        high = if top > high { top } else { high };
+    while i < N {
+        low = if values[i] < low { values[i] } else { low };
+        high = if values[i] > high { values[i] } else { high };
         i += 1;
     }
-    (low - 1.0, high + 1.0)
-};
+    (low, high)
+}
+
+/// Every platform's y plus `fraction` of its thickness: 0 its bottom, 1 its top.
+const fn platform_heights(fraction: f64) -> [f64; 3] {
+    let mut heights = [0.0; 3];
+    let mut i = 0;
+    while i < 3 {
+        heights[i] = PLATFORMS[i].pos.y + fraction * PLATFORMS[i].size.y;
+        i += 1;
+    }
+    heights
+}
 
 /// Whether the player stands on any platform (one height test for an airborne player).
 #[inline]
