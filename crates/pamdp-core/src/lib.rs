@@ -12,7 +12,8 @@
 //!   [`NoiseState`], so a live stream can be saved and continued;
 //! * [`Policy`] and [`Learner`]: what every algorithm family implements, with
 //!   [`evaluate_greedy`], the evaluation protocol, and [`EpisodeRecord`], what training reports;
-//! * [`seed`]: the project's generator and seed derivation;
+//! * [`seed`]: the project's generator and seed derivation, and [`normal`], its fast standard
+//!   normal draw;
 //! * [`rollout`]: the shared episode loop, and [`UniformPolicy`], the random baseline;
 //! * [`Tolerance`]: the one rule for comparing with reference recordings;
 //! * typed errors ([`SpaceError`], [`ActionError`], [`EnvError`], [`NoiseError`], [`ParamError`],
@@ -33,6 +34,7 @@ mod space;
 mod tolerance;
 mod uniform;
 
+pub mod normal;
 pub mod seed;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;

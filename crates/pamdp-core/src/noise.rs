@@ -8,7 +8,6 @@
 //! (`U = 0.5` makes every symmetric uniform exactly 0, `Z = 0`).
 
 use rand::RngExt;
-use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
 use crate::error::NoiseError;
@@ -66,7 +65,7 @@ impl Noise for LiveNoise {
 
     #[inline]
     fn std_normal(&mut self) -> f64 {
-        self.rng.sample(StandardNormal)
+        crate::normal::std_normal(&mut self.rng)
     }
 
     fn reseed(&mut self, seed: u64) {

@@ -11,7 +11,6 @@
 //! per parameter dimension, all P dimensions).
 
 use rand::RngExt;
-use rand_distr::StandardNormal;
 use thiserror::Error;
 
 /// The source of exploration randomness (the reference's `np_random` calls).
@@ -52,7 +51,7 @@ impl Draws for pamdp_core::seed::Rng {
     }
     #[inline]
     fn normal(&mut self) -> f64 {
-        self.sample(StandardNormal)
+        pamdp_core::normal::std_normal(self)
     }
 }
 

@@ -6,10 +6,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use pamdp_core::{Env, LiveNoise, ParamAction, UniformPolicy, rollout};
+use pamdp_core::{Env, LiveNoise, Noise, ParamAction, UniformPolicy, rollout};
 use pamdp_domains::goal::{GoalEnv, GoalParams, GoalState};
 use pamdp_domains::platform::{HOP, PlatformEnv, PlatformParams, PlatformState, RUN};
 use pamdp_domains::{Domain, EnvSpec, Variant};
+use rand::RngExt;
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -79,5 +80,36 @@ fn random_episode(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, goal_step, platform_step, random_episode);
+/// [`LiveNoise`] as it would be with `rand_distr`'s normal sampler called directly: the
+/// benchmark that justifies `pamdp_core::normal`, whose inline draw gives the same numbers.
+struct RandDistrNoise(pamdp_core::seed::Rng);
+
+impl Noise for RandDistrNoise {
+    fn unit_uniform(&mut self) -> f64 {
+        self.0.random()
+    }
+    fn std_normal(&mut self) -> f64 {
+        self.0.sample(rand_distr::StandardNormal)
+    }
+    fn reseed(&mut self, seed: u64) {
+        self.0 = pamdp_core::seed::rng_from_seed(seed);
+    }
+}
+
+/// Puts a Platform environment at the level's initial state.
+fn platform_start<N: Noise>(env: &mut PlatformEnv<N>) {
+    env.reset_to(PlatformState::initial()).unwrap();
+}
+
+/// Platform's hop(300) with the project's inline normal draw and with `rand_distr`'s, side by
+/// side (two draws a frame; the same frames and values either way).
+fn platform_normal_draws(c: &mut Criterion) {
+    let action = [("hop(300)", ParamAction::new(HOP, [300.0]))];
+    let mut inline = PlatformEnv::new(PlatformParams::default(), LiveNoise::new(0));
+    bench_decisions(c, "platform/normal-draws/inline", &mut inline, platform_start, &action);
+    let mut called = PlatformEnv::new(PlatformParams::default(), RandDistrNoise(pamdp_core::seed::rng_from_seed(0)));
+    bench_decisions(c, "platform/normal-draws/rand_distr", &mut called, platform_start, &action);
+}
+
+criterion_group!(benches, goal_step, platform_step, platform_normal_draws, random_episode);
 criterion_main!(benches);

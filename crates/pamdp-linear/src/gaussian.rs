@@ -8,8 +8,8 @@
 
 use std::ops::Range;
 
+use pamdp_core::normal::std_normal;
 use pamdp_core::seed::Rng;
-use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::param_features::ParamFeatures;
@@ -245,7 +245,7 @@ impl GaussianPolicy {
     }
 
     /// Draws x ~ π^a_θ(·|s) into `out` (length `param_dim(a)`): `μ_d + σ_a·Z_d`, one
-    /// `StandardNormal` draw per dimension in dimension order; σ_a = v_a ([`NoiseConstant::Std`])
+    /// standard normal draw ([`std_normal`]) per dimension in dimension order; σ_a = v_a ([`NoiseConstant::Std`])
     /// or √v_a ([`NoiseConstant::Variance`]). The sample is not clipped. Allocates nothing.
     ///
     /// # Panics
@@ -254,8 +254,7 @@ impl GaussianPolicy {
         self.mean(a, obs, out);
         let sigma = self.sigma[a];
         for o in out.iter_mut() {
-            let z: f64 = StandardNormal.sample(rng);
-            *o += sigma * z;
+            *o += sigma * std_normal(rng);
         }
     }
 

@@ -27,7 +27,7 @@ pub struct FrameDraws {
 impl FrameDraws {
     /// The frame's draws from `noise`; `take_off` when the frame starts a jump with a positive
     /// deviation.
-    #[inline]
+    #[inline(always)]
     pub fn draw<N: Noise>(noise: &mut N, take_off: bool) -> Self {
         let jitter = take_off.then(|| {
             let x = noise.std_normal();
