@@ -39,10 +39,11 @@ const PANEL: usize = 16;
 /// Overwrites the column-major m × n `columns` with T and the reflectors' tails, and `tau`
 /// with their factors (LAPACK `dgeqr2`'s reflectors).
 ///
-/// Blocked for the cache: the reflectors are formed [`PANEL`] columns at a time, and each
-/// later column then takes the whole panel's reflectors while it is in cache. Every column
-/// still takes the reflectors one after another, in order, with the same operations, so the
-/// result is bit for bit that of the unblocked algorithm. Compiled also for AVX2 and AVX-512,
+/// Blocked for the cache: the reflectors are formed [`PANEL`] columns at a time, and the later
+/// columns then take the whole panel's reflectors four at a time ([`reflect4`]: one pass over
+/// each reflector for four columns) while they are in cache. Every column still takes the
+/// reflectors one after another, in order, with the same operations, so the result is bit for
+/// bit that of the unblocked algorithm. Compiled also for AVX2 and AVX-512,
 /// chosen at run time: the same sums in the same order on wider vectors (Rust never fuses a
 /// multiply and an add), so the bits do not depend on the CPU either.
 #[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
@@ -57,7 +58,20 @@ fn factor(columns: &mut [f64], m: usize, n: usize, tau: &mut [f64]) {
             }
         }
         let (head, tail) = columns.split_at_mut(end * m);
-        for later in tail.chunks_exact_mut(m) {
+        let mut groups = tail.chunks_exact_mut(4 * m);
+        for group in &mut groups {
+            let (a, rest) = group.split_at_mut(m);
+            let (b, rest) = rest.split_at_mut(m);
+            let (c, d) = rest.split_at_mut(m);
+            for k in start..end {
+                reflect4(
+                    &head[k * m + k + 1..(k + 1) * m],
+                    tau[k],
+                    [&mut a[k..], &mut b[k..], &mut c[k..], &mut d[k..]],
+                );
+            }
+        }
+        for later in groups.into_remainder().chunks_exact_mut(m) {
             for k in start..end {
                 reflect(&head[k * m + k + 1..(k + 1) * m], tau[k], &mut later[k..]);
             }
@@ -91,6 +105,51 @@ fn reflect(v: &[f64], tau: f64, target: &mut [f64]) {
     let f = tau * (target[0] + dot(v, &target[1..]));
     target[0] -= f;
     target[1..].iter_mut().zip(v).for_each(|(x, &v_i)| *x -= f * v_i);
+}
+
+/// [`reflect`] on four targets at once: one pass over `v` for the four dot products and one for
+/// the four updates, each target taking exactly [`reflect`]'s operations in its order (the same
+/// sixteen lanes, the same tail and sums), so the bits are [`reflect`]'s.
+#[inline(always)]
+fn reflect4(v: &[f64], tau: f64, targets: [&mut [f64]; 4]) {
+    if tau == 0.0 {
+        return;
+    }
+    let [a, b, c, d] = targets;
+    let (ta, tb, tc, td) = (&a[1..], &b[1..], &c[1..], &d[1..]);
+    let mut lanes = [[0.0; 16]; 4];
+    let (vc, vr) = v.as_chunks::<16>();
+    let ((ac, ar), (bc, br), (cc, cr), (dc, dr)) =
+        (ta.as_chunks::<16>(), tb.as_chunks::<16>(), tc.as_chunks::<16>(), td.as_chunks::<16>());
+    for ((((x, ya), yb), yc), yd) in vc.iter().zip(ac).zip(bc).zip(cc).zip(dc) {
+        for k in 0..16 {
+            lanes[0][k] += x[k] * ya[k];
+            lanes[1][k] += x[k] * yb[k];
+            lanes[2][k] += x[k] * yc[k];
+            lanes[3][k] += x[k] * yd[k];
+        }
+    }
+    let tail = |y: &[f64]| -> f64 { vr.iter().zip(y).map(|(x, y)| x * y).sum() };
+    let dots = [
+        sum_lanes(&lanes[0], tail(ar)),
+        sum_lanes(&lanes[1], tail(br)),
+        sum_lanes(&lanes[2], tail(cr)),
+        sum_lanes(&lanes[3], tail(dr)),
+    ];
+    let f = [tau * (a[0] + dots[0]), tau * (b[0] + dots[1]), tau * (c[0] + dots[2]), tau * (d[0] + dots[3])];
+    a[0] -= f[0];
+    b[0] -= f[1];
+    c[0] -= f[2];
+    d[0] -= f[3];
+    let (ta, tb, tc, td) = (&mut a[1..], &mut b[1..], &mut c[1..], &mut d[1..]);
+    for ((((&x, ya), yb), yc), yd) in
+        v.iter().zip(ta.iter_mut()).zip(tb.iter_mut()).zip(tc.iter_mut()).zip(td.iter_mut())
+    {
+        *ya -= f[0] * x;
+        *yb -= f[1] * x;
+        *yc -= f[2] * x;
+        *yd -= f[3] * x;
+    }
 }
 
 /// The factorisation `M = Q·T` of a column-major m × n matrix (m ≥ n).
@@ -159,6 +218,38 @@ mod tests {
             }
         }
         out
+    }
+
+    /// The textbook order: reflector k formed, then applied to every later column, one by one.
+    fn factor_unblocked(columns: &mut [f64], m: usize, n: usize, tau: &mut [f64]) {
+        for k in 0..n {
+            let (head, tail) = columns.split_at_mut((k + 1) * m);
+            tau[k] = form_reflector(&mut head[k * m + k..]);
+            for later in tail.chunks_exact_mut(m) {
+                reflect(&head[k * m + k + 1..], tau[k], &mut later[k..]);
+            }
+        }
+    }
+
+    /// Panels, groups of four later columns and their remainders change the order in which the
+    /// columns are visited, never a column's own operations: the bits are the unblocked ones.
+    #[test]
+    fn blocking_keeps_the_bits_of_the_unblocked_factorisation() {
+        for (m, n) in [(1, 1), (5, 3), (37, 21), (100, 50), (544, 50), (300, 64)] {
+            let mut data: Vec<f64> = (0..m * n).map(|i| ((i * 7919 % 1009) as f64 - 504.0) / 97.0).collect();
+            // A zero column and one already triangular (τ = 0 for both).
+            data[2.min(n - 1) * m..(2.min(n - 1) + 1) * m].fill(0.0);
+            if n > 5 {
+                data[5 * m + 6..6 * m].fill(0.0);
+            }
+            let (mut blocked, mut tau_blocked) = (data.clone(), vec![0.0; n]);
+            factor(&mut blocked, m, n, &mut tau_blocked);
+            let (mut plain, mut tau_plain) = (data, vec![0.0; n]);
+            factor_unblocked(&mut plain, m, n, &mut tau_plain);
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&tau_blocked), bits(&tau_plain), "τ of {m} × {n}");
+            assert_eq!(bits(&blocked), bits(&plain), "factors of {m} × {n}");
+        }
     }
 
     #[test]
