@@ -12,7 +12,8 @@
 //! is an earlier feature's vector (its *parent*) plus one more non-zero entry, so
 //! `e^{iπ j·s̃}` is the parent's value times one tabulated `e^{iπ j_u s̃_u}`, one complex product
 //! per feature. A basis of n features thus costs `|used|·order` sine-cosine pairs instead of n
-//! cosines.
+//! cosines. Siblings (one parent, consecutive table entries) are computed together, one
+//! vectorisable pass per run, with each feature's arithmetic unchanged.
 
 use std::f64::consts::PI;
 
@@ -163,6 +164,9 @@ pub struct FourierBasis {
     /// The last non-zero entry `j` of used slot `u` of feature i, as the table index
     /// `u·order + j − 1`; `last[0]` is unused.
     last: Vec<u32>,
+    /// The features 1.. cut into runs of siblings: consecutive features with one parent whose
+    /// last entries are consecutive table indices, so that a run is one contiguous pass.
+    runs: Vec<Run>,
     nu: Vec<f64>,
     /// Scratch: `sin(π j·s̃)` per feature (the imaginary parts; φ holds the real parts).
     sin_phi: Vec<f64>,
@@ -181,6 +185,7 @@ impl FourierBasis {
         let mut basis = Self {
             spec,
             sin_phi: vec![0.0; parent.len()],
+            runs: sibling_runs(&parent, &last),
             parent,
             last,
             nu: Vec::new(),
@@ -241,21 +246,18 @@ impl FourierBasis {
     /// non-zeros that is the identity on two tabulated angles, in general a product of complex
     /// numbers.
     ///
+    /// Siblings (one parent, consecutive last entries) are computed in one pass over a
+    /// contiguous stretch of the tables, which vectorises; each feature's arithmetic is the same
+    /// as feature by feature.
+    ///
     /// Allocates nothing. Panics only if `s.len() < input_dim` or `out.len() != len()`.
     pub fn eval(&mut self, s: &[f64], out: &mut [f64]) {
         self.check_lengths(s, out);
         self.fill_tables(s);
-        let n = out.len();
-        let (parent, last, sin_phi) = (&self.parent[..n], &self.last[..n], &mut self.sin_phi[..n]);
+        let sin_phi = &mut self.sin_phi[..];
         let (cos_table, sin_table) = (&self.cos_table[..], &self.sin_table[..]);
         (out[0], sin_phi[0]) = (1.0, 0.0);
-        for i in 1..n {
-            let (p, t) = (parent[i] as usize, last[i] as usize);
-            let (c, sn) = (cos_table[t], sin_table[t]);
-            let (re, im) = (out[p], sin_phi[p]);
-            out[i] = re * c - im * sn;
-            sin_phi[i] = re * sn + im * c;
-        }
+        rotate_runs(&self.runs, cos_table, sin_table, out, sin_phi);
     }
 
     /// The textbook `cos(Σ_i (π j_i) s̃_i)` per feature (reference for tests; ORIG's form).
@@ -324,6 +326,70 @@ impl FourierBasis {
 
 fn square(x: f64) -> f64 {
     x * x
+}
+
+/// φ and its sine companion for every run of siblings, in run order (each run's parent comes
+/// earlier). Compiled also for AVX2 and AVX-512 and chosen at run time: the operations are
+/// elementwise and never fused, so every clone gives the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn rotate_runs(runs: &[Run], cos_table: &[f64], sin_table: &[f64], out: &mut [f64], sin_phi: &mut [f64]) {
+    for run in runs {
+        let (p, first, t, len) = (run.parent as usize, run.first as usize, run.table as usize, run.len as usize);
+        let parent = (out[p], sin_phi[p]);
+        let (c, sn) = (&cos_table[t..t + len], &sin_table[t..t + len]);
+        let (o, si) = (&mut out[first..first + len], &mut sin_phi[first..first + len]);
+        // The usual lengths (a whole table of order 1–8) as fixed-length loops, unrolled.
+        match len {
+            1 => rotate::<1>(parent, c, sn, o, si),
+            2 => rotate::<2>(parent, c, sn, o, si),
+            3 => rotate::<3>(parent, c, sn, o, si),
+            4 => rotate::<4>(parent, c, sn, o, si),
+            5 => rotate::<5>(parent, c, sn, o, si),
+            6 => rotate::<6>(parent, c, sn, o, si),
+            7 => rotate::<7>(parent, c, sn, o, si),
+            8 => rotate::<8>(parent, c, sn, o, si),
+            _ => {
+                for k in 0..len {
+                    (o[k], si[k]) = (parent.0 * c[k] - parent.1 * sn[k], parent.0 * sn[k] + parent.1 * c[k]);
+                }
+            }
+        }
+    }
+}
+
+/// `e^{iα}·e^{iβ_k}` for the parent's `(cos α, sin α)` and the `L` tabulated `(cos β_k, sin β_k)`:
+/// `o_k = cos α cos β_k − sin α sin β_k`, `si_k = cos α sin β_k + sin α cos β_k`.
+#[inline(always)]
+fn rotate<const L: usize>((re, im): (f64, f64), c: &[f64], sn: &[f64], o: &mut [f64], si: &mut [f64]) {
+    let (c, sn): (&[f64; L], &[f64; L]) = (c.try_into().unwrap(), sn.try_into().unwrap());
+    let (o, si): (&mut [f64; L], &mut [f64; L]) = (o.try_into().unwrap(), si.try_into().unwrap());
+    for k in 0..L {
+        o[k] = re * c[k] - im * sn[k];
+        si[k] = re * sn[k] + im * c[k];
+    }
+}
+
+/// A stretch of sibling features `first..first + len`: each is feature `parent`'s vector plus
+/// the table entry `table + k` for the k-th of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Run {
+    parent: u32,
+    first: u32,
+    table: u32,
+    len: u32,
+}
+
+/// The features 1.. as maximal runs of siblings (see [`Run`]).
+fn sibling_runs(parent: &[u32], last: &[u32]) -> Vec<Run> {
+    let mut runs: Vec<Run> = Vec::new();
+    for i in 1..parent.len() as u32 {
+        let (p, t) = (parent[i as usize], last[i as usize]);
+        match runs.last_mut() {
+            Some(run) if run.parent == p && run.first + run.len == i && run.table + run.len == t => run.len += 1,
+            _ => runs.push(Run { parent: p, first: i, table: t, len: 1 }),
+        }
+    }
+    runs
 }
 
 /// The coefficient vectors of a valid spec in lexicographic order, as `(parent, last)` (see
@@ -417,6 +483,48 @@ mod tests {
         ];
         let limit = max_nonzero.map_or(2, |k| k as usize);
         all.iter().filter(|(j, _)| j.iter().filter(|&&x| x > 0).count() <= limit).map(|(j, v)| (j.to_vec(), *v)).unzip()
+    }
+
+    /// φ feature by feature from its parent, the order of the identity before sibling runs.
+    fn eval_by_feature(basis: &mut FourierBasis, s: &[f64]) -> Vec<f64> {
+        basis.fill_tables(s);
+        let n = basis.len();
+        let (mut phi, mut sin_phi) = (vec![1.0; n], vec![0.0; n]);
+        for i in 1..n {
+            let (p, t) = (basis.parent[i] as usize, basis.last[i] as usize);
+            let (c, sn) = (basis.cos_table[t], basis.sin_table[t]);
+            phi[i] = phi[p] * c - sin_phi[p] * sn;
+            sin_phi[i] = phi[p] * sn + sin_phi[p] * c;
+        }
+        phi
+    }
+
+    #[test]
+    fn sibling_runs_keep_the_bits_of_the_feature_by_feature_identity() {
+        // Shapes of the presets (Goal: 14 variables, order 6, two non-zeros; Platform: 4, order
+        // 5, full) and a deep coupled one; states inside and outside the bounds.
+        let shapes = [(14, 6, Some(2)), (4, 5, None), (5, 3, Some(3)), (1, 7, None)];
+        for (d, order, max_nonzero) in shapes {
+            let spec = FourierSpec {
+                low: vec![-1.0; d],
+                range: vec![2.0; d],
+                used: (0..d).collect(),
+                order,
+                max_nonzero,
+                enumeration: Enumeration::Lexicographic,
+                nu: NuForm::Norm,
+            };
+            let mut basis = FourierBasis::new(spec).unwrap();
+            assert!(basis.runs.len() < basis.len(), "siblings are grouped");
+            let mut phi = vec![f64::NAN; basis.len()];
+            for k in 0..200 {
+                let s: Vec<f64> = (0..d).map(|i| ((k * 7 + i * 13) as f64 * 0.618).sin() * 1.3).collect();
+                basis.eval(&s, &mut phi);
+                let want = eval_by_feature(&mut basis, &s);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&phi), bits(&want), "d = {d}, order = {order}, state {k}");
+            }
+        }
     }
 
     #[test]

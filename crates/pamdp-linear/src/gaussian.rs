@@ -245,8 +245,9 @@ impl GaussianPolicy {
     }
 
     /// Draws x ~ π^a_θ(·|s) into `out` (length `param_dim(a)`): `μ_d + σ_a·Z_d`, one
-    /// standard normal draw ([`std_normal`]) per dimension in dimension order; σ_a = v_a ([`NoiseConstant::Std`])
-    /// or √v_a ([`NoiseConstant::Variance`]). The sample is not clipped. Allocates nothing.
+    /// standard normal draw ([`std_normal`]) per dimension in dimension order; σ_a = v_a
+    /// ([`NoiseConstant::Std`]) or √v_a ([`NoiseConstant::Variance`]). The sample is not
+    /// clipped. Allocates nothing.
     ///
     /// # Panics
     /// As [`mean`](Self::mean).

@@ -46,12 +46,52 @@ impl LinearQ {
         dot(self.weights(b), phi)
     }
 
-    /// `Q(s, b)` for every `b`, into `out`.
+    /// `Q(s, b)` for every `b`, into `out`: up to four actions per pass over φ, each summed
+    /// exactly as [`dot`] sums it, so every value has the bits of [`LinearQ::value`].
     pub fn values(&self, phi: &[f64], out: &mut [f64]) {
-        for (b, q) in out.iter_mut().enumerate() {
-            *q = self.value(b, phi);
+        values(&self.omega, self.n_features, phi, out);
+    }
+}
+
+/// The body of [`LinearQ::values`] for weights `omega` of `n` features per action. Compiled
+/// also for AVX2 and AVX-512 and chosen at run time: the four lanes of each sum stay four
+/// lanes and nothing is fused, so every clone gives the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn values(omega: &[f64], n: usize, phi: &[f64], out: &mut [f64]) {
+    for (group, q) in out.chunks_mut(4).enumerate() {
+        let row = |k: usize| &omega[(4 * group + k) * n..(4 * group + k + 1) * n];
+        match q.len() {
+            4 => q.copy_from_slice(&dots([row(0), row(1), row(2), row(3)], phi)),
+            3 => q.copy_from_slice(&dots([row(0), row(1), row(2)], phi)),
+            2 => q.copy_from_slice(&dots([row(0), row(1)], phi)),
+            _ => q[0] = dot(row(0), phi),
         }
     }
+}
+
+/// `[x_g · y]` for each row `x_g`, in one pass over `y`; each sum has the lanes, tail and
+/// order of [`dot`], so the results are [`dot`]'s bit for bit.
+#[inline(always)]
+fn dots<const G: usize>(x: [&[f64]; G], y: &[f64]) -> [f64; G] {
+    let (yc, yr) = y.as_chunks::<4>();
+    let chunks = x.map(|row| {
+        debug_assert_eq!(row.len(), y.len());
+        row.as_chunks::<4>().0
+    });
+    let mut lanes = [[0.0; 4]; G];
+    for (i, b) in yc.iter().enumerate() {
+        for g in 0..G {
+            let a = &chunks[g][i];
+            for k in 0..4 {
+                lanes[g][k] += a[k] * b[k];
+            }
+        }
+    }
+    std::array::from_fn(|g| {
+        let tail: f64 = x[g][4 * yc.len()..].iter().zip(yr).map(|(a, b)| a * b).sum();
+        let l = lanes[g];
+        (l[0] + l[1]) + (l[2] + l[3]) + tail
+    })
 }
 
 /// `x · y`, summed in four interleaved lanes (vectorizes; differs from a left-to-right sum only
@@ -99,6 +139,24 @@ mod tests {
         assert_eq!(out, [9.0, -0.5]);
         assert_eq!(q.num_actions(), 2);
         assert_eq!(q.weights(1), &[-1.0, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn values_have_the_bits_of_one_dot_per_action() {
+        for n_actions in 1..=9 {
+            for n in [0, 1, 3, 4, 7, 171] {
+                let mut q = LinearQ::zeros(n_actions, n);
+                for (i, w) in q.omega_mut().iter_mut().enumerate() {
+                    *w = (i as f64 * 0.731).sin() * 1e3_f64.powi(i as i32 % 3);
+                }
+                let phi: Vec<f64> = (0..n).map(|i| (i as f64 * 1.37).cos()).collect();
+                let mut out = vec![f64::NAN; n_actions];
+                q.values(&phi, &mut out);
+                for (b, v) in out.iter().enumerate() {
+                    assert_eq!(v.to_bits(), q.value(b, &phi).to_bits(), "{n_actions} actions, {n} features, b = {b}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -41,20 +41,7 @@ impl AccumulatingTraces {
         step: f64,
         s: &[f64],
     ) {
-        let n = self.n_features;
-        for (b, (e, w)) in self.e.chunks_exact_mut(n).zip(omega.chunks_exact_mut(n)).enumerate() {
-            if b == a {
-                for (((e, w), p), s) in e.iter_mut().zip(w.iter_mut()).zip(phi).zip(s) {
-                    *e = *e * decay + p;
-                    *w += step * *e * s;
-                }
-            } else {
-                for ((e, w), s) in e.iter_mut().zip(w.iter_mut()).zip(s) {
-                    *e *= decay;
-                    *w += step * *e * s;
-                }
-            }
-        }
+        decay_accumulate_and_apply(&mut self.e, self.n_features, decay, a, phi, omega, step, s);
     }
 
     /// `e_b`.
@@ -69,6 +56,36 @@ impl AccumulatingTraces {
     /// All traces, action-major.
     pub fn all(&self) -> &[f64] {
         &self.e
+    }
+}
+
+/// The body of [`AccumulatingTraces::decay_accumulate_and_apply`] over traces `e` of `n`
+/// features per action. Compiled also for AVX2 and AVX-512 and chosen at run time: the
+/// operations are elementwise and never fused, so every clone gives the same bits.
+#[allow(clippy::too_many_arguments)]
+#[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
+fn decay_accumulate_and_apply(
+    e: &mut [f64],
+    n: usize,
+    decay: f64,
+    a: usize,
+    phi: &[f64],
+    omega: &mut [f64],
+    step: f64,
+    s: &[f64],
+) {
+    for (b, (e, w)) in e.chunks_exact_mut(n).zip(omega.chunks_exact_mut(n)).enumerate() {
+        if b == a {
+            for (((e, w), p), s) in e.iter_mut().zip(w.iter_mut()).zip(phi).zip(s) {
+                *e = *e * decay + p;
+                *w += step * *e * s;
+            }
+        } else {
+            for ((e, w), s) in e.iter_mut().zip(w.iter_mut()).zip(s) {
+                *e *= decay;
+                *w += step * *e * s;
+            }
+        }
     }
 }
 
