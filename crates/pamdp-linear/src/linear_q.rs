@@ -64,13 +64,14 @@ fn values(omega: &[f64], n: usize, phi: &[f64], out: &mut [f64]) {
             4 => q.copy_from_slice(&dots([row(0), row(1), row(2), row(3)], phi)),
             3 => q.copy_from_slice(&dots([row(0), row(1), row(2)], phi)),
             2 => q.copy_from_slice(&dots([row(0), row(1)], phi)),
-            _ => q[0] = dot(row(0), phi),
+            _ => q[0] = dots([row(0)], phi)[0],
         }
     }
 }
 
-/// `[x_g · y]` for each row `x_g`, in one pass over `y`; each sum has the lanes, tail and
-/// order of [`dot`], so the results are [`dot`]'s bit for bit.
+/// `[x_g · y]` for each row `x_g`, in one pass over `y`: per row four interleaved lanes over
+/// the complete groups of four, summed `(l₀ + l₁) + (l₂ + l₃)`, then the rest in order — the same
+/// sum whatever the number of rows.
 #[inline(always)]
 fn dots<const G: usize>(x: [&[f64]; G], y: &[f64]) -> [f64; G] {
     let (yc, yr) = y.as_chunks::<4>();
@@ -95,19 +96,9 @@ fn dots<const G: usize>(x: [&[f64]; G], y: &[f64]) -> [f64; G] {
 }
 
 /// `x · y`, summed in four interleaved lanes (vectorizes; differs from a left-to-right sum only
-/// in rounding).
+/// in rounding): the sum [`LinearQ::values`] forms for every action.
 pub fn dot(x: &[f64], y: &[f64]) -> f64 {
-    debug_assert_eq!(x.len(), y.len());
-    let mut lanes = [0.0; 4];
-    let (xc, xr) = x.as_chunks::<4>();
-    let (yc, yr) = y.as_chunks::<4>();
-    for (a, b) in xc.iter().zip(yc) {
-        for k in 0..4 {
-            lanes[k] += a[k] * b[k];
-        }
-    }
-    let tail: f64 = xr.iter().zip(yr).map(|(a, b)| a * b).sum();
-    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+    dots([x], y)[0]
 }
 
 /// `Σ_i x_i (y_i s_i)`, summed in four interleaved lanes like [`dot`].

@@ -41,7 +41,10 @@ impl AccumulatingTraces {
         step: f64,
         s: &[f64],
     ) {
-        decay_accumulate_and_apply(&mut self.e, self.n_features, decay, a, phi, omega, step, s);
+        let n = self.n_features;
+        for (b, (e, w)) in self.e.chunks_exact_mut(n).zip(omega.chunks_exact_mut(n)).enumerate() {
+            decay_and_apply(e, w, decay, (b == a).then_some(phi), step, s);
+        }
     }
 
     /// `e_b`.
@@ -59,28 +62,19 @@ impl AccumulatingTraces {
     }
 }
 
-/// The body of [`AccumulatingTraces::decay_accumulate_and_apply`] over traces `e` of `n`
-/// features per action. Compiled also for AVX2 and AVX-512 and chosen at run time: the
-/// operations are elementwise and never fused, so every clone gives the same bits.
-#[allow(clippy::too_many_arguments)]
+/// One action's part of [`AccumulatingTraces::decay_accumulate_and_apply`]: `e ← decay·e (+ φ
+/// for the taken action)`, then `w ← w + step·e·s`, elementwise. Compiled also for AVX2 and
+/// AVX-512 and chosen at run time: nothing is fused, so every clone gives the same bits.
 #[multiversion::multiversion(targets("x86_64+avx512f", "x86_64+avx2"))]
-fn decay_accumulate_and_apply(
-    e: &mut [f64],
-    n: usize,
-    decay: f64,
-    a: usize,
-    phi: &[f64],
-    omega: &mut [f64],
-    step: f64,
-    s: &[f64],
-) {
-    for (b, (e, w)) in e.chunks_exact_mut(n).zip(omega.chunks_exact_mut(n)).enumerate() {
-        if b == a {
+fn decay_and_apply(e: &mut [f64], w: &mut [f64], decay: f64, phi: Option<&[f64]>, step: f64, s: &[f64]) {
+    match phi {
+        Some(phi) => {
             for (((e, w), p), s) in e.iter_mut().zip(w.iter_mut()).zip(phi).zip(s) {
                 *e = *e * decay + p;
                 *w += step * *e * s;
             }
-        } else {
+        }
+        None => {
             for ((e, w), s) in e.iter_mut().zip(w.iter_mut()).zip(s) {
                 *e *= decay;
                 *w += step * *e * s;
