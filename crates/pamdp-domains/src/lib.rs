@@ -14,7 +14,12 @@
 //! Domains know nothing about learning: they depend only on `pamdp-core` (and `libm`, whose
 //! portable `sin`/`cos`/`atan2` make results identical on every machine).
 
+pub mod catch_point;
 pub mod goal;
+pub mod hard_goal;
+pub mod hard_move;
+pub mod moving;
+pub mod particle;
 pub mod platform;
 mod recorder;
 pub mod replay;
