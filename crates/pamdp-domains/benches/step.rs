@@ -69,7 +69,7 @@ fn platform_step(c: &mut Criterion) {
 
 fn random_episode(c: &mut Criterion) {
     let mut group = c.benchmark_group("random-episode");
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         let mut env = EnvSpec::new(domain, Variant::GymPort).live(1);
         let mut policy = UniformPolicy::new(env.action_space().clone(), 2);
         let mut action = ParamAction::default();

@@ -5,7 +5,12 @@
 use pamdp_core::{Env, EnvError, LiveNoise, Noise, ParamError, ReplayNoise, ZeroNoise};
 use serde::{Deserialize, Serialize};
 
+use crate::catch_point::CatchPoint;
 use crate::goal::{GoalEnv, GoalParams, GoalState, KickTarget};
+use crate::hard_goal::HardGoalEnv;
+use crate::hard_move::{HardMove, MAX_ACTUATORS};
+use crate::moving::{Kinematics, MovingEnv, MovingState};
+use crate::particle::ParticleEnv;
 use crate::platform::{PlatformEnv, PlatformParams, PlatformState};
 use crate::variant::{Domain, Variant};
 
@@ -39,6 +44,9 @@ pub struct EnvSpec {
     /// Goal only: where kick-to sends the ball (default: the references' `(x, x)`).
     #[serde(default, skip_serializing_if = "is_default")]
     pub kick_target: KickTarget,
+    /// Hard Move only: the number of actuators n (2ⁿ discrete actions; HyAR uses 4, 6, 8, 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n_actuators: Option<u32>,
 }
 
 fn is_default<T: Default + PartialEq>(value: &T) -> bool {
@@ -48,34 +56,59 @@ fn is_default<T: Default + PartialEq>(value: &T) -> bool {
 /// Platform's default decision limit: the gym registration's `max_episode_steps`.
 pub const PLATFORM_MAX_STEPS: u32 = 200;
 
+/// Hard Move's default number of actuators (HyAR's scripts' default).
+pub const HARD_MOVE_ACTUATORS: u32 = 4;
+
 impl EnvSpec {
     /// `domain` in `variant` with the domain's default limit: none for Goal (its own 100th
     /// decision ends every episode), [`PLATFORM_MAX_STEPS`] for Platform (both variants, as in
-    /// the golden trajectories).
+    /// the golden trajectories), none for the later domains (their reference loops' limits are
+    /// part of them); Hard Move with [`HARD_MOVE_ACTUATORS`] actuators. The later domains have
+    /// no variants: give them [`Variant::default`].
     pub fn new(domain: Domain, variant: Variant) -> Self {
         let max_steps = match domain {
-            Domain::Goal => None,
             Domain::Platform => Some(PLATFORM_MAX_STEPS),
+            _ => None,
         };
-        Self { domain, variant, max_steps, kick_target: KickTarget::default() }
+        let n_actuators = (domain == Domain::HardMove).then_some(HARD_MOVE_ACTUATORS);
+        Self { domain, variant, max_steps, kick_target: KickTarget::default(), n_actuators }
     }
 
-    /// Checks the fields (errors name them: `max_steps`, `kick_target`).
+    /// Checks the fields (errors name them: `variant`, `max_steps`, `kick_target`,
+    /// `n_actuators`).
     pub fn validate(&self) -> Result<(), ParamError> {
+        let name = self.domain.as_str();
+        if !self.domain.has_variants() && self.variant != Variant::default() {
+            return Err(ParamError::new("variant", format!("only goal and platform have variants, not {name}")));
+        }
         match (self.domain, self.max_steps) {
+            (Domain::Platform, Some(0)) => return Err(ParamError::new("max_steps", "must be at least 1")),
+            (Domain::Platform, _) | (_, None) => {}
             (Domain::Goal, Some(_)) => {
                 return Err(ParamError::new(
                     "max_steps",
                     "Goal episodes end at the domain's own 100th decision; leave max_steps out",
                 ));
             }
-            (Domain::Platform, Some(0)) => return Err(ParamError::new("max_steps", "must be at least 1")),
-            _ => {}
+            (_, Some(_)) => {
+                return Err(ParamError::new(
+                    "max_steps",
+                    format!("{name} episodes end at its reference's own step limit; leave max_steps out"),
+                ));
+            }
         }
         if self.domain != Domain::Goal && self.kick_target != KickTarget::default() {
             return Err(ParamError::new("kick_target", "only Goal has a kick-to action"));
         }
-        Ok(())
+        match (self.domain, self.n_actuators) {
+            (Domain::HardMove, Some(n)) if (1..=MAX_ACTUATORS).contains(&n) => Ok(()),
+            (Domain::HardMove, Some(n)) => {
+                Err(ParamError::new("n_actuators", format!("must be from 1 to {MAX_ACTUATORS}, not {n}")))
+            }
+            (Domain::HardMove, None) => Err(ParamError::new("n_actuators", "Hard Move needs its number of actuators")),
+            (_, Some(_)) => Err(ParamError::new("n_actuators", "only Hard Move has actuators")),
+            (_, None) => Ok(()),
+        }
     }
 
     /// A fresh environment drawing from `noise`. No episode runs until `reset`.
@@ -93,7 +126,8 @@ impl EnvSpec {
     }
 
     /// A fresh environment drawing from `noise`, with an episode started from the raw `state`
-    /// (Goal: 14 values, and `time` the decisions already taken; Platform: 8 values).
+    /// (Goal and Hard Goal: 14 values, and `time` the decisions already taken; Platform: 8;
+    /// Moving and Sliding: 8, the step count among them; Catch Point: 7; Hard Move: 6).
     pub fn build_at(&self, noise: NoiseSource, state: &[f64], time: u32) -> Result<BoxedEnv, EnvError> {
         match noise {
             NoiseSource::Live(seed) => self.boxed_at(LiveNoise::new(seed), state, time),
@@ -110,10 +144,20 @@ impl EnvSpec {
         PlatformParams { variant: self.variant, max_steps: self.max_steps }
     }
 
+    fn hard_move(&self) -> HardMove {
+        HardMove::new(self.n_actuators.unwrap_or(HARD_MOVE_ACTUATORS))
+            .expect("EnvSpec::validate checks n_actuators before an environment is built")
+    }
+
     fn boxed<N: Noise + Send + Sync + 'static>(&self, noise: N) -> BoxedEnv {
         match self.domain {
             Domain::Goal => Box::new(GoalEnv::new(self.goal_params(), noise)),
             Domain::Platform => Box::new(PlatformEnv::new(self.platform_params(), noise)),
+            Domain::Moving => Box::new(MovingEnv::new(Kinematics::Moving, noise)),
+            Domain::Sliding => Box::new(MovingEnv::new(Kinematics::Sliding, noise)),
+            Domain::HardGoal => Box::new(HardGoalEnv::new(noise)),
+            Domain::CatchPoint => Box::new(ParticleEnv::new(CatchPoint::new(), noise)),
+            Domain::HardMove => Box::new(ParticleEnv::new(self.hard_move(), noise)),
         }
     }
 
@@ -132,6 +176,27 @@ impl EnvSpec {
             Domain::Platform => {
                 let mut env = PlatformEnv::new(self.platform_params(), noise);
                 env.reset_to(PlatformState::from_raw(state)?)?;
+                Box::new(env)
+            }
+            Domain::Moving | Domain::Sliding => {
+                let kinematics = if self.domain == Domain::Moving { Kinematics::Moving } else { Kinematics::Sliding };
+                let mut env = MovingEnv::new(kinematics, noise);
+                env.reset_to(MovingState::from_raw(self.domain.as_str(), state)?);
+                Box::new(env)
+            }
+            Domain::HardGoal => {
+                let mut env = HardGoalEnv::new(noise);
+                env.reset_to(GoalState::from_raw(state, time)?)?;
+                Box::new(env)
+            }
+            Domain::CatchPoint => {
+                let mut env = ParticleEnv::new(CatchPoint::new(), noise);
+                env.reset_to(state)?;
+                Box::new(env)
+            }
+            Domain::HardMove => {
+                let mut env = ParticleEnv::new(self.hard_move(), noise);
+                env.reset_to(state)?;
                 Box::new(env)
             }
         })

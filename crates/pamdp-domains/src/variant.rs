@@ -67,24 +67,56 @@ impl FromStr for Variant {
 
 /// The benchmark domains.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum Domain {
     /// Robot Soccer Goal (`docs/domains.md` §1).
     Goal,
     /// Platform (`docs/domains.md` §2).
     Platform,
+    /// gym-hybrid's `Moving-v0` (`docs/domains.md` §5).
+    Moving,
+    /// gym-hybrid's `Sliding-v0` (`docs/domains.md` §5).
+    Sliding,
+    /// HyAR's Hard Goal (`docs/domains.md` §6.3).
+    HardGoal,
+    /// HyAR's Catch Point (`docs/domains.md` §6.4).
+    CatchPoint,
+    /// HyAR's Hard Move with n actuators (`docs/domains.md` §6.5).
+    HardMove,
 }
 
 impl Domain {
-    /// Both domains.
-    pub const ALL: [Domain; 2] = [Domain::Goal, Domain::Platform];
+    /// Every domain, the paper's two first.
+    pub const ALL: [Domain; 7] = [
+        Domain::Goal,
+        Domain::Platform,
+        Domain::Moving,
+        Domain::Sliding,
+        Domain::HardGoal,
+        Domain::CatchPoint,
+        Domain::HardMove,
+    ];
+
+    /// The two domains of the Q-PAMDP paper (Masson, Ranchod & Konidaris 2016), which have a
+    /// [`Variant`] each.
+    pub const PAPER: [Domain; 2] = [Domain::Goal, Domain::Platform];
 
     /// The domain's name as written in the golden files and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
             Domain::Goal => "goal",
             Domain::Platform => "platform",
+            Domain::Moving => "moving",
+            Domain::Sliding => "sliding",
+            Domain::HardGoal => "hard-goal",
+            Domain::CatchPoint => "catch-point",
+            Domain::HardMove => "hard-move",
         }
+    }
+
+    /// Whether the domain is one of the paper's, with two reference variants.
+    pub fn has_variants(self) -> bool {
+        Domain::PAPER.contains(&self)
     }
 }
 
@@ -100,7 +132,7 @@ impl FromStr for Domain {
         Domain::ALL.into_iter().find(|d| d.as_str() == name).ok_or_else(|| UnknownName {
             what: "domain",
             name: name.to_owned(),
-            expected: "goal, platform",
+            expected: "goal, platform, moving, sliding, hard-goal, catch-point, hard-move",
         })
     }
 }
@@ -124,7 +156,10 @@ mod tests {
     #[test]
     fn unknown_names_are_named_in_the_error() {
         let err = "soccer".parse::<Domain>().unwrap_err();
-        assert_eq!(err.to_string(), "unknown domain 'soccer': expected one of goal, platform");
+        assert_eq!(
+            err.to_string(),
+            "unknown domain 'soccer': expected one of goal, platform, moving, sliding, hard-goal, catch-point, hard-move"
+        );
         let err = "gym".parse::<Variant>().unwrap_err();
         assert_eq!(err.to_string(), "unknown variant 'gym': expected one of gym-port, original");
     }

@@ -9,7 +9,7 @@ use pamdp_domains::{BoxedEnv, Domain, EnvSpec, Variant};
 /// Every domain and variant, each with a twin built from the same seed.
 fn envs() -> Vec<(String, BoxedEnv, BoxedEnv)> {
     let mut all = Vec::new();
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         for variant in Variant::ALL {
             all.push((
                 format!("{domain} {variant}"),

@@ -32,7 +32,7 @@ static ALLOC: dhat::Alloc = dhat::Alloc;
 
 fn main() {
     let _profiler = dhat::Profiler::builder().testing().build();
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         for variant in Variant::ALL {
             let mut env = EnvSpec::new(domain, variant).live(4);
             let (allocations, decisions) = allocations_in_episodes(env.as_mut());

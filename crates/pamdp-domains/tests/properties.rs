@@ -21,7 +21,7 @@ fn decisions() -> impl Strategy<Value = Vec<(usize, f64, f64)>> {
 }
 
 fn domain_variant() -> impl Strategy<Value = (Domain, Variant)> {
-    (prop::sample::select(Domain::ALL.to_vec()), prop::sample::select(Variant::ALL.to_vec()))
+    (prop::sample::select(Domain::PAPER.to_vec()), prop::sample::select(Variant::ALL.to_vec()))
 }
 
 proptest! {

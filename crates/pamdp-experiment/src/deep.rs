@@ -219,7 +219,7 @@ pub fn reproduce_deep(request: &DeepRequest, progress: &dyn Progress) -> Result<
         .iter()
         .map(|c| DeepResult::load(c, &request.out.join(&c.name), &published))
         .collect::<Result<_, _>>()?;
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         draw_deep_figures(domain, &results, &request.out)?;
     }
     write_deep_report(&request.out, &results, request).map(Some)

@@ -49,7 +49,7 @@ pub fn write_deep_report(
 ) -> Result<PathBuf, ExperimentError> {
     let mut md = String::new();
     header(&mut md, results, request);
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         let of_domain: Vec<&DeepResult> = results.iter().filter(|r| r.config.preset.env().domain == domain).collect();
         domain_section(&mut md, domain, &of_domain);
     }
@@ -168,7 +168,7 @@ fn discussion(md: &mut String, results: &[DeepResult]) {
             r.greedy.mean - p.value,
         );
     }
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         let find = |stem: &str| results.iter().find(|r| r.config.name == format!("{}-{stem}", domain.as_str()));
         if let (Some(reference), Some(fixed)) = (find("paddpg"), find("paddpg-fixed")) {
             let _ = writeln!(

@@ -119,7 +119,7 @@ pub fn write_report(
     let total: f64 = rows.iter().map(|r| r.seconds).sum();
     let mut md = String::new();
     header(&mut md, request, total);
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         let of_domain: Vec<&Row> = rows
             .iter()
             .zip(results)

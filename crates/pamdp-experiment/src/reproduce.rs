@@ -98,7 +98,7 @@ pub fn reproduce(request: &ReproduceRequest, progress: &dyn Progress) -> Result<
             ExperimentResult { config, dir, published: paper.published, run }
         })
         .collect();
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         let of_domain: Vec<&ExperimentResult> =
             results.iter().filter(|r| r.config.preset.env().domain == domain).collect();
         let curves = load_curves(&of_domain)?;

@@ -31,7 +31,7 @@ fn first_action(domain: Domain) -> ParamAction {
 
 fn bench(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
-    for domain in Domain::ALL {
+    for domain in Domain::PAPER {
         let t = episode_of_200_frames(domain);
         let mut renderer = FrameRenderer::for_domain(domain);
         let state = t.frame(100).unwrap().to_vec();

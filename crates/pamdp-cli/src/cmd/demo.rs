@@ -30,7 +30,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         "{:<9} {:<9} {:>16} {:>8} {:>10} {:>10} {:>12}  outcomes",
         "domain", "variant", "return ± s.e.", "success", "steps/ep", "frames/ep", "frames/s"
     );
-    for (d, domain) in Domain::ALL.into_iter().enumerate() {
+    for (d, domain) in Domain::PAPER.into_iter().enumerate() {
         for (v, variant) in Variant::ALL.into_iter().enumerate() {
             let stream = (2 * d + v) as u64;
             let mut env = EnvSpec::new(domain, variant).live(derive_seed(args.seed, "env", stream));
