@@ -1,4 +1,4 @@
-//! HyAR's Catch Point (Li et al., ICLR 2022, after Fan et al. 2019; `docs/domains.md` §6.4) on
+//! HyAR's Catch Point (Li et al., ICLR 2022, after Fan et al. 2019; `docs/hybrid-domains.md` §3) on
 //! the particle world of [`crate::particle`]: move in a direction, or try to catch the landmark.
 //!
 //! Both actions take one parameter p, nominally in [-1, 1] and never clipped, read as the

@@ -1,4 +1,4 @@
-//! HyAR's Hard Goal (Li et al., ICLR 2022; `docs/domains.md` §6.3): Robot Soccer Goal (the gym
+//! HyAR's Hard Goal (Li et al., ICLR 2022; `docs/hybrid-domains.md` §2): Robot Soccer Goal (the gym
 //! port, [`crate::goal`]) behind HyAR's interface of 11 actions, with the shot split into ten
 //! shots at segments of the goal line, and HyAR's scaled 17-value observation.
 //!

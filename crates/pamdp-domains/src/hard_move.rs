@@ -1,4 +1,4 @@
-//! HyAR's Hard Move (Li et al., ICLR 2022; `docs/domains.md` §6.5) on the particle world of
+//! HyAR's Hard Move (Li et al., ICLR 2022; `docs/hybrid-domains.md` §3) on the particle world of
 //! [`crate::particle`]: n actuators evenly spaced in direction, 2ⁿ discrete actions, each
 //! switching a subset of them on, with one continuous strength a.
 //!

@@ -1,5 +1,5 @@
 //! gym-hybrid's `Moving-v0` and `Sliding-v0` (Hirtz 2022, `thomashirtz/gym-hybrid`;
-//! `docs/domains.md` §5): drive a point agent on the square field [-1, 1]² into a circular
+//! `docs/hybrid-domains.md` §1): drive a point agent on the square field [-1, 1]² into a circular
 //! target of radius 0.1 and stop there (speed exactly 0).
 //!
 //! Three actions: accelerate by `0.5·clip(p, 0, 1)`, turn by `(π/2)·clip(p, -1, 1)`, or brake

@@ -1,5 +1,5 @@
 //! The one-agent particle world of HyAR's Catch Point and Hard Move (Li et al., ICLR 2022; a
-//! trimmed copy of the multi-agent particle environment; `docs/domains.md` §6): an agent of
+//! trimmed copy of the multi-agent particle environment; `docs/hybrid-domains.md` §3): an agent of
 //! mass 1 and a fixed landmark on the plane, no collisions, no motor noise.
 //!
 //! A step pushes the agent with the task's force F: `v ← 0.75·v`, `v ← v + F·0.1`,

@@ -73,15 +73,15 @@ pub enum Domain {
     Goal,
     /// Platform (`docs/domains.md` §2).
     Platform,
-    /// gym-hybrid's `Moving-v0` (`docs/domains.md` §5).
+    /// gym-hybrid's `Moving-v0` (`docs/hybrid-domains.md` §1).
     Moving,
-    /// gym-hybrid's `Sliding-v0` (`docs/domains.md` §5).
+    /// gym-hybrid's `Sliding-v0` (`docs/hybrid-domains.md` §1).
     Sliding,
-    /// HyAR's Hard Goal (`docs/domains.md` §6.3).
+    /// HyAR's Hard Goal (`docs/hybrid-domains.md` §2).
     HardGoal,
-    /// HyAR's Catch Point (`docs/domains.md` §6.4).
+    /// HyAR's Catch Point (`docs/hybrid-domains.md` §3).
     CatchPoint,
-    /// HyAR's Hard Move with n actuators (`docs/domains.md` §6.5).
+    /// HyAR's Hard Move with n actuators (`docs/hybrid-domains.md` §3).
     HardMove,
 }
 
