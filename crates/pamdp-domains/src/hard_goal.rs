@@ -17,7 +17,7 @@
 
 use pamdp_core::{BoxSpace, Env, EnvError, Noise, NoiseState, Outcome, ParamAction, ParamActionSpace, Step};
 
-use crate::goal::{GoalEnv, GoalParams, GoalState, KICK_TO, SHOOT_GOAL_LEFT, SHOOT_GOAL_RIGHT};
+use crate::goal::{GoalEnv, GoalParams, GoalState, KICK_TO, SHOOT_GOAL_LEFT, SHOOT_GOAL_RIGHT, goal_features};
 
 /// The number of actions: kick-to and ten shots.
 pub const NUM_ACTIONS: usize = 11;
@@ -72,10 +72,6 @@ const KICK_X: (f64, f64) = (40.0, 0.0);
 const KICK_Y: (f64, f64) = (30.0, -15.0);
 /// The shot height's scaling (float32 bounds ±7.01).
 const SHOT_H: (f64, f64) = (14.020000457763672, -7.010000228881836);
-/// The keeper projection's bounds, as the reference clips it (the upper one is the goal's
-/// whole width).
-const PROJECTION: (f64, f64) = (-7.01, 14.02);
-
 /// Hard Goal with the randomness of `N`.
 #[derive(Debug, Clone)]
 pub struct HardGoalEnv<N: Noise> {
@@ -146,24 +142,7 @@ impl<N: Noise> HardGoalEnv<N> {
         let s = self.goal.state();
         let mut v = [0.0; OBS_DIM];
         v[..14].copy_from_slice(&s[..14]);
-        let (dx, dy) = (s[10] - s[5], s[11] - s[6]);
-        let n = libm::sqrt(dx * dx + dy * dy);
-        // The reference divides by zero here when keeper and ball coincide; (0, 0) instead.
-        (v[14], v[15]) = if n > 0.0 { (dx / n, dy / n) } else { (0.0, 0.0) };
-        v[16] = if s[5] == s[10] {
-            if s[6] < s[11] { -7.01 } else { 7.01 }
-        } else {
-            let grad = (s[6] - s[11]) / (s[5] - s[10]);
-            let yint = s[11] - grad * s[10];
-            let projection = grad * 40.0 / 2.0 + yint;
-            if projection < PROJECTION.0 {
-                PROJECTION.0
-            } else if projection > PROJECTION.1 {
-                PROJECTION.1
-            } else {
-                projection
-            }
-        };
+        v[14..].copy_from_slice(&goal_features(s));
         for (o, ((v, low), den)) in self.obs.iter_mut().zip(v.iter().zip(&LOW).zip(&DEN)) {
             *o = 2.0 * (v - low) / den - 1.0;
         }

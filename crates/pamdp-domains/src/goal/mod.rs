@@ -11,11 +11,12 @@
 //! Rooms: [`constants`] (every constant as the reference's expression), `state` (the raw
 //! 14-value state), `angles`, `physics` (noisy acceleration, motion, collisions), `player`
 //! (kicking, turning, dashing), `keeper` (the keeper's policy), `scoring` (goal, catch, out,
-//! reward) and `env` (one decision = the frames until the action's stop rule holds).
+//! reward), `features` (the later agents' three extra observation features) and `env` (one decision = the frames until the action's stop rule holds).
 
 mod angles;
 pub mod constants;
 mod env;
+mod features;
 mod keeper;
 mod params;
 mod physics;
@@ -24,6 +25,7 @@ mod scoring;
 mod state;
 
 pub use env::{GoalEnv, KICK_TO, SHOOT_GOAL_LEFT, SHOOT_GOAL_RIGHT, goal_action_space};
+pub use features::goal_features;
 pub use params::{GoalParams, KickTarget};
 pub use scoring::GoalOutcome;
 pub use state::{Ball, GoalState, MAX_ORIENTATION, Player, STATE_DIM, STATE_FIELDS};
