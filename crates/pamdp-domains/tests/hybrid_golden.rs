@@ -224,3 +224,40 @@ fn every_hard_goal_episode_replays_within_the_checkers_tolerance() {
         assert_eq!(env.outcome().map(|o| o.label), episode["outcome"].as_str(), "{label} outcome");
     }
 }
+
+/// Every recorded episode through the environment factory and `replay_hybrid`, compared with
+/// the recording in the candidate layout (what `pamdp replay` writes); the candidates are left
+/// in the test's scratch directory for the Python checker.
+#[test]
+fn every_recorded_episode_replays_through_the_factory() {
+    let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("hybrid-candidates");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let files = ["Moving-v0", "Sliding-v0", "HardGoal", "CatchPoint", "HardMove-n4", "HardMove-n6", "HardMove-n8"];
+    for name in files.into_iter().chain(["HardMove-n10"]) {
+        let golden = episodes(&format!("{name}.jsonl.gz"));
+        let mut lines = String::new();
+        for (e, recorded) in golden.iter().enumerate() {
+            let episode: pamdp_domains::replay::HybridEpisode = serde_json::from_value(recorded.clone()).unwrap();
+            let (replayed, error) = pamdp_domains::replay::replay_hybrid(&episode);
+            assert_eq!(error, None, "{name} episode {e}");
+            assert_eq!(replayed.outcome, recorded["outcome"].as_str(), "{name} episode {e}");
+            assert_all_close(&replayed.obs0, &numbers(&recorded["obs0"]), &format!("{name} episode {e} obs0"));
+            let steps = recorded["steps"].as_array().unwrap();
+            assert_eq!(replayed.steps.len(), steps.len(), "{name} episode {e}: steps");
+            for (t, (got, want)) in replayed.steps.iter().zip(steps).enumerate() {
+                let what = format!("{name} episode {e} step {t}");
+                assert_all_close(&numbers(&got["obs"]), &numbers(&want["obs"]), &what);
+                let (r, w) = (got["reward"].as_f64().unwrap(), want["reward"].as_f64().unwrap());
+                assert!(close(r, w), "{what} reward: {r} vs {w}");
+                assert_eq!(
+                    (&got["terminated"], &got["truncated"]),
+                    (&want["terminated"], &want["truncated"]),
+                    "{what}"
+                );
+            }
+            lines.push_str(&serde_json::to_string(&replayed).unwrap());
+            lines.push('\n');
+        }
+        std::fs::write(out_dir.join(format!("{name}.jsonl")), lines).unwrap();
+    }
+}

@@ -33,4 +33,3 @@ pub fn goal_features(raw: &[f64]) -> [f64; 3] {
     }
     [dx / norm, dy / norm, projection]
 }
-

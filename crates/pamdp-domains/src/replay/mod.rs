@@ -18,9 +18,11 @@
 mod check;
 mod compare;
 mod format;
+mod hybrid;
 mod run;
 
 pub use check::{Failure, GoldenCheck, Tally};
 pub use compare::{Mismatch, compare};
 pub use format::{FormatError, GoldenEpisode, GoldenStep, InitialState, NoiseMode, parse_episode};
+pub use hybrid::{HybridEpisode, HybridReplay, HybridReplayError, HybridStep, replay_hybrid, spec_of};
 pub use run::{Replay, ReplayError, ReplayedEpisode, ReplayedStep, replay};
