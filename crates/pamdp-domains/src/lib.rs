@@ -27,6 +27,6 @@ mod spec;
 mod variant;
 mod vec2;
 
-pub use spec::{BoxedEnv, EnvSpec, NoiseSource, PLATFORM_MAX_STEPS};
+pub use spec::{BoxedEnv, EnvSpec, HARD_MOVE_ACTUATORS, NoiseSource, PLATFORM_MAX_STEPS};
 pub use variant::{Domain, UnknownName, Variant};
 pub use vec2::Vec2;
