@@ -80,6 +80,31 @@ fn random_episode(c: &mut Criterion) {
     group.finish();
 }
 
+/// One uniform-random decision of every domain (a reset when the episode has ended), as the
+/// references' step rates are measured: decisions per second, resets included.
+fn random_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("random-step");
+    group.throughput(Throughput::Elements(1));
+    for domain in Domain::ALL {
+        let mut env = EnvSpec::new(domain, Variant::default()).live(1);
+        let mut policy = UniformPolicy::new(env.action_space().clone(), 2);
+        let mut action = ParamAction::new(0, Vec::with_capacity(env.action_space().max_param_dim()));
+        let mut obs = env.reset(None).to_vec();
+        group.bench_function(domain.as_str(), |b| {
+            b.iter(|| {
+                policy.act(&obs, &mut action);
+                let step = env.step(black_box(&action)).unwrap();
+                let done = step.done();
+                obs.copy_from_slice(step.obs);
+                if done {
+                    obs.copy_from_slice(env.reset(None));
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
 /// [`LiveNoise`] as it would be with `rand_distr`'s normal sampler called directly: the
 /// benchmark that justifies `pamdp_core::normal`, whose inline draw gives the same numbers.
 struct RandDistrNoise(pamdp_core::seed::Rng);
@@ -111,5 +136,5 @@ fn platform_normal_draws(c: &mut Criterion) {
     bench_decisions(c, "platform/normal-draws/rand_distr", &mut called, platform_start, &action);
 }
 
-criterion_group!(benches, goal_step, platform_step, platform_normal_draws, random_episode);
+criterion_group!(benches, goal_step, platform_step, platform_normal_draws, random_episode, random_step);
 criterion_main!(benches);
