@@ -8,7 +8,7 @@ use pamdp_core::{
     ActMode, Env, EpisodeRecord, LearnError, Learner, ObservationError, ParamAction, Policy, TrainStop, Weights,
     check_observation,
 };
-use pamdp_domains::Domain;
+use pamdp_domains::{Domain, EnvSpec, NoiseSource};
 use pamdp_nn::{Activation, Init, Kernel, KernelPath, Linear, Mlp};
 use serde::{Deserialize, Serialize};
 
@@ -130,10 +130,24 @@ fn check_view(view: &DeepView) -> Result<(), DeepError> {
     Ok(())
 }
 
-fn view_of(domain: Domain) -> DeepView {
-    match domain {
+/// How the agents see the environment of `spec`: the reference's wrapper chains on Platform and
+/// Goal; on the later domains their observation as it is and the parameters scaled from the
+/// environment's own boxes (`docs/deep.md` §14).
+pub fn view_of(spec: &EnvSpec) -> DeepView {
+    match spec.domain {
         Domain::Platform => DeepView::platform(),
         Domain::Goal => DeepView::goal(),
+        Domain::Moving | Domain::Sliding | Domain::HardGoal | Domain::CatchPoint | Domain::HardMove => {
+            let env = spec.build(NoiseSource::Zero);
+            let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+            let actions = env.action_space().actions();
+            DeepView::unscaled(
+                env.observation_space().dim(),
+                actions.iter().map(|a| f32s(a.params.low())).collect(),
+                actions.iter().map(|a| f32s(a.params.high())).collect(),
+            )
+            .expect("every built-in domain has actions with bounded parameter boxes")
+        }
     }
 }
 
@@ -290,7 +304,7 @@ impl DeepLearner {
     /// A fresh learner of `preset` (validated by the caller): networks initialised from
     /// `derive_seed(seed, "init", 0)`, exploration and sampling from `seed`.
     pub fn new(preset: DeepPreset, seed: u64) -> Result<DeepLearner, DeepError> {
-        let view = view_of(preset.env.domain);
+        let view = view_of(&preset.env);
         DeepLearner::with_view(preset, view, seed)
     }
 
@@ -340,7 +354,7 @@ impl DeepLearner {
     /// A learner continuing from `state` exactly, its replay memory `memory` (what
     /// [`DeepLearner::memory`] held when the state was taken).
     pub fn restore(preset: DeepPreset, state: DeepState, memory: ReplayMemory) -> Result<DeepLearner, DeepError> {
-        let view = view_of(preset.env.domain);
+        let view = view_of(&preset.env);
         DeepLearner::restore_with_view(preset, view, state, memory)
     }
 

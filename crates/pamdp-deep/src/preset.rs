@@ -322,8 +322,9 @@ impl DeepPreset {
     }
 }
 
-/// Every built-in preset, in listing order.
-pub const NAMES: [&str; 10] = [
+/// Every built-in preset, in listing order: the reference's on Goal and Platform, then HyAR's
+/// settings on the later domains (`docs/deep.md` §14).
+pub const NAMES: [&str; 36] = [
     "goal-pdqn",
     "goal-mpdqn",
     "goal-spdqn",
@@ -334,6 +335,32 @@ pub const NAMES: [&str; 10] = [
     "platform-spdqn",
     "platform-paddpg",
     "platform-paddpg-fixed",
+    "moving-pdqn",
+    "moving-mpdqn",
+    "moving-spdqn",
+    "moving-paddpg",
+    "sliding-pdqn",
+    "sliding-mpdqn",
+    "sliding-spdqn",
+    "sliding-paddpg",
+    "hard-goal-pdqn",
+    "hard-goal-mpdqn",
+    "hard-goal-spdqn",
+    "hard-goal-paddpg",
+    "catch-point-pdqn",
+    "catch-point-mpdqn",
+    "catch-point-spdqn",
+    "catch-point-paddpg",
+    "hard-move4-pdqn",
+    "hard-move4-mpdqn",
+    "hard-move4-spdqn",
+    "hard-move4-paddpg",
+    "hard-move6-pdqn",
+    "hard-move6-paddpg",
+    "hard-move8-pdqn",
+    "hard-move8-paddpg",
+    "hard-move10-pdqn",
+    "hard-move10-paddpg",
 ];
 
 fn exploration() -> Exploration {
@@ -342,9 +369,6 @@ fn exploration() -> Exploration {
 
 fn pdqn_params(domain: Domain) -> PdqnParams {
     let (layers, gamma, replay, threshold, lr_param, clip, scale, q_init, p_init) = match domain {
-        Domain::Platform => {
-            (128, 0.9, 10_000, 500, 1e-4, 10.0, 1.0, OutputInit::TorchDefault, OutputInit::Normal { std: 1e-4 })
-        }
         Domain::Goal => (
             256,
             0.95,
@@ -356,6 +380,7 @@ fn pdqn_params(domain: Domain) -> PdqnParams {
             OutputInit::Normal { std: 1e-5 },
             OutputInit::Normal { std: 1e-5 },
         ),
+        _ => (128, 0.9, 10_000, 500, 1e-4, 10.0, 1.0, OutputInit::TorchDefault, OutputInit::Normal { std: 1e-4 }),
     };
     PdqnParams {
         common: Common {
@@ -394,16 +419,6 @@ fn paddpg_params(domain: Domain, store_terminals: bool) -> PaddpgParams {
         truncation: Truncation::AsTerminal,
     };
     match domain {
-        Domain::Platform => PaddpgParams {
-            common: common(vec![256, 128], 32, 0.9, 10_000, 10.0, 1.0),
-            actor_optimiser: Optimiser::adam(1e-4),
-            critic_optimiser: Optimiser::adam(1e-3),
-            tau_actor: 0.01,
-            tau_critic: 0.01,
-            actor_output_init: OutputInit::Normal { std: 1e-4 },
-            critic_output_init: OutputInit::Normal { std: 0.01 },
-            store_terminals,
-        },
         Domain::Goal => PaddpgParams {
             common: common(vec![128, 64], 128, 0.95, 20_000, 1.0, 1.0 / 50.0),
             actor_optimiser: Optimiser::adam(1e-7),
@@ -414,24 +429,120 @@ fn paddpg_params(domain: Domain, store_terminals: bool) -> PaddpgParams {
             critic_output_init: OutputInit::Normal { std: 0.01 },
             store_terminals,
         },
+        _ => PaddpgParams {
+            common: common(vec![256, 128], 32, 0.9, 10_000, 10.0, 1.0),
+            actor_optimiser: Optimiser::adam(1e-4),
+            critic_optimiser: Optimiser::adam(1e-3),
+            tau_actor: 0.01,
+            tau_critic: 0.01,
+            actor_output_init: OutputInit::Normal { std: 1e-4 },
+            critic_output_init: OutputInit::Normal { std: 0.01 },
+            store_terminals,
+        },
     }
+}
+
+/// A later domain's preset stem: the environment and the default training episodes.
+struct HybridStem {
+    /// The stem, e.g. `hard-move6`.
+    stem: &'static str,
+    /// Its title in descriptions.
+    title: &'static str,
+    /// The environment.
+    env: EnvSpec,
+    /// The default training episodes (`docs/deep.md` §14: at most 5 minutes a run on one core).
+    episodes: u64,
+}
+
+fn hybrid_stems() -> [HybridStem; 8] {
+    let env = |domain| EnvSpec::new(domain, Variant::GymPort);
+    let hard_move = |n| EnvSpec { n_actuators: Some(n), ..env(Domain::HardMove) };
+    [
+        HybridStem { stem: "moving", title: "Moving (gym-hybrid)", env: env(Domain::Moving), episodes: 3000 },
+        HybridStem { stem: "sliding", title: "Sliding (gym-hybrid)", env: env(Domain::Sliding), episodes: 3000 },
+        HybridStem { stem: "hard-goal", title: "Hard Goal (HyAR)", env: env(Domain::HardGoal), episodes: 5000 },
+        HybridStem { stem: "catch-point", title: "Catch Point (HyAR)", env: env(Domain::CatchPoint), episodes: 5000 },
+        HybridStem { stem: "hard-move4", title: "Hard Move, 4 actuators (HyAR)", env: hard_move(4), episodes: 5000 },
+        HybridStem { stem: "hard-move6", title: "Hard Move, 6 actuators (HyAR)", env: hard_move(6), episodes: 5000 },
+        HybridStem { stem: "hard-move8", title: "Hard Move, 8 actuators (HyAR)", env: hard_move(8), episodes: 5000 },
+        HybridStem { stem: "hard-move10", title: "Hard Move, 10 actuators (HyAR)", env: hard_move(10), episodes: 5000 },
+    ]
+}
+
+/// HyAR's baseline settings (its appendix B.3–B.4, DDPG-based agents): two hidden layers of 256
+/// ReLU units, γ = 0.99, batches of 128 from a memory of 10⁵, Adam with the actor's (parameter
+/// network's) step 10⁻⁴ and the critic's (Q-network's) 10⁻³, target rates 10⁻³ and 10⁻², and
+/// N(0, 0.1²) parameter noise — the Ornstein–Uhlenbeck process with θ = 1, which forgets its
+/// state every step. ε falls from 1 to 0.01 over the first 1000 episodes, as in the reference's
+/// scripts.
+fn hyar_common() -> Common {
+    Common {
+        layers: vec![256, 256],
+        activation: Activation::Relu,
+        batch_size: 128,
+        gamma: 0.99,
+        replay_memory_size: 100_000,
+        initial_memory_threshold: 128,
+        exploration: Exploration { ou_theta: 1.0, ou_sigma: 0.1, ..exploration() },
+        clip_grad: 10.0,
+        reward_scale: 1.0,
+        truncation: Truncation::AsTerminal,
+    }
+}
+
+fn hyar_pdqn() -> PdqnParams {
+    PdqnParams {
+        common: hyar_common(),
+        q_optimiser: Optimiser::adam(1e-3),
+        param_optimiser: Optimiser::adam(1e-4),
+        tau_q: 1e-2,
+        tau_param: 1e-3,
+        q_output_init: OutputInit::TorchDefault,
+        param_output_init: OutputInit::TorchDefault,
+        param_loss: ParamLoss::default(),
+    }
+}
+
+fn hyar_paddpg() -> PaddpgParams {
+    PaddpgParams {
+        common: hyar_common(),
+        actor_optimiser: Optimiser::adam(1e-4),
+        critic_optimiser: Optimiser::adam(1e-3),
+        tau_actor: 1e-3,
+        tau_critic: 1e-2,
+        actor_output_init: OutputInit::TorchDefault,
+        critic_output_init: OutputInit::TorchDefault,
+        store_terminals: true,
+    }
+}
+
+/// The algorithm of a P-DQN-family kind (`pdqn`, `mpdqn`, `spdqn`) with `params`, and its name.
+fn pdqn_family(kind: &str, params: PdqnParams) -> Option<(DeepAlgorithm, &'static str)> {
+    Some(match kind {
+        "pdqn" => (DeepAlgorithm::Pdqn(params), "P-DQN (Xiong et al. 2018)"),
+        "mpdqn" => (DeepAlgorithm::Mpdqn(params), "MP-DQN, multi-pass P-DQN (Bester, James & Konidaris 2019)"),
+        "spdqn" => (DeepAlgorithm::Spdqn(params), "SP-DQN, split P-DQN (Bester, James & Konidaris 2019)"),
+        _ => return None,
+    })
 }
 
 /// The built-in preset `name`.
 pub fn builtin(name: &str) -> Option<DeepPreset> {
-    let (domain_name, algorithm) = name.split_once('-')?;
-    let algorithm_name = algorithm;
-    let domain = match domain_name {
-        "goal" => Domain::Goal,
-        "platform" => Domain::Platform,
+    if !NAMES.contains(&name) {
+        return None;
+    }
+    builtin_paper(name).or_else(|| builtin_hybrid(name))
+}
+
+/// A preset of cycraig/MP-DQN's on Goal or Platform.
+fn builtin_paper(name: &str) -> Option<DeepPreset> {
+    let (domain_name, algorithm_name) = name.split_once('-')?;
+    let (domain, title) = match domain_name {
+        "goal" => (Domain::Goal, "Goal"),
+        "platform" => (Domain::Platform, "Platform"),
         _ => return None,
     };
-    let (algorithm, what) = match algorithm {
-        "pdqn" => (DeepAlgorithm::Pdqn(pdqn_params(domain)), "P-DQN (Xiong et al. 2018)"),
-        "mpdqn" => {
-            (DeepAlgorithm::Mpdqn(pdqn_params(domain)), "MP-DQN, multi-pass P-DQN (Bester, James & Konidaris 2019)")
-        }
-        "spdqn" => (DeepAlgorithm::Spdqn(pdqn_params(domain)), "SP-DQN, split P-DQN (Bester, James & Konidaris 2019)"),
+    let (algorithm, what) = match algorithm_name {
         "paddpg" => (
             DeepAlgorithm::Paddpg(paddpg_params(domain, false)),
             "PA-DDPG (Hausknecht & Stone 2016), every stored terminal 0 as in the reference",
@@ -440,11 +551,7 @@ pub fn builtin(name: &str) -> Option<DeepPreset> {
             DeepAlgorithm::Paddpg(paddpg_params(domain, true)),
             "PA-DDPG (Hausknecht & Stone 2016), terminals stored (corrected)",
         ),
-        _ => return None,
-    };
-    let title = match domain {
-        Domain::Goal => "Goal",
-        Domain::Platform => "Platform",
+        kind => pdqn_family(kind, pdqn_params(domain))?,
     };
     let note = if algorithm_name == "mpdqn" {
         format!(" (the algorithm; {domain_name}-qpamdp-mpdqn is Q-PAMDP as that repository runs it)")
@@ -456,6 +563,22 @@ pub fn builtin(name: &str) -> Option<DeepPreset> {
         description: format!("{title}, {what}, as cycraig/MP-DQN runs it{note}"),
         env: EnvSpec::new(domain, Variant::GymPort),
         episodes: 20_000,
+        algorithm,
+    })
+}
+
+/// A preset of HyAR's settings on a later domain.
+fn builtin_hybrid(name: &str) -> Option<DeepPreset> {
+    let stem = hybrid_stems().into_iter().find(|s| name.strip_prefix(s.stem).is_some_and(|r| r.starts_with('-')))?;
+    let (algorithm, what) = match &name[stem.stem.len() + 1..] {
+        "paddpg" => (DeepAlgorithm::Paddpg(hyar_paddpg()), "PA-DDPG (Hausknecht & Stone 2016)"),
+        kind => pdqn_family(kind, hyar_pdqn())?,
+    };
+    Some(DeepPreset {
+        name: name.to_owned(),
+        description: format!("{}, {what}, with HyAR's baseline settings (Li et al. 2022)", stem.title),
+        env: stem.env,
+        episodes: stem.episodes,
         algorithm,
     })
 }

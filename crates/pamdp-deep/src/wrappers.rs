@@ -32,8 +32,6 @@ pub const GOAL_STATE_DIM: usize = 17;
 const GOAL_HALF_WIDTH: f64 = 7.01;
 /// The upper clip bound of the keeper projection: the full goal width, as the reference codes it.
 const GOAL_WIDTH: f64 = 14.02;
-/// The goal line's x coordinate (`PITCH_LENGTH / 2`).
-const GOAL_LINE_X: f64 = 20.0;
 
 /// A wrapper that cannot be built, or an input of the wrong shape.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -294,6 +292,9 @@ enum Features {
     Goal,
     /// A user's environment: scaled as it is.
     Plain,
+    /// The later literature's domains as HyAR's scripts feed them: the observation as the
+    /// environment gives it, not scaled.
+    Unscaled,
 }
 
 /// A domain as the deep agents see it: the reference's wrapper chain in one value.
@@ -308,7 +309,10 @@ enum Features {
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeepView {
     features: Features,
-    state: StateScaler,
+    /// The observation scaler; `None` for an unscaled view.
+    state: Option<StateScaler>,
+    /// The agent-side state dimension S.
+    state_dim: usize,
     params: ParamScaler,
 }
 
@@ -321,7 +325,7 @@ impl DeepView {
         let params =
             ParamScaler::new(vec![vec![0.0], vec![0.0], vec![0.0]], vec![vec![30.0], vec![720.0], vec![430.0]])
                 .expect("Platform's parameter boxes are well-formed");
-        Self { features: Features::Platform, state, params }
+        Self { features: Features::Platform, state_dim: state.dim(), state: Some(state), params }
     }
 
     /// Goal (`run_goal_*.py`): the raw 14-state with [`goal_features`] appended, scaled from the
@@ -345,7 +349,7 @@ impl DeepView {
         let params =
             ParamScaler::new(vec![vec![0.0, -15.0], vec![-h], vec![-h]], vec![vec![40.0, 15.0], vec![h], vec![h]])
                 .expect("Goal's parameter boxes are well-formed");
-        Self { features: Features::Goal, state, params }
+        Self { features: Features::Goal, state_dim: state.dim(), state: Some(state), params }
     }
 
     /// A view of a user's environment: its observation scaled from `[obs_low, obs_high]` (no
@@ -362,19 +366,31 @@ impl DeepView {
     ) -> Result<Self, WrapperError> {
         let state = StateScaler::new(obs_low, obs_high)?;
         let params = ParamScaler::new(param_low, param_high)?;
-        Ok(Self { features: Features::Plain, state, params })
+        Ok(Self { features: Features::Plain, state_dim: state.dim(), state: Some(state), params })
+    }
+
+    /// A view that passes the environment's `obs_dim` observation values on as they are (as
+    /// HyAR's scripts feed the later domains' raw states, `docs/deep.md` §14) and scales action
+    /// `k`'s parameters from `[param_low[k], param_high[k]]`. The passthrough layer starts at
+    /// zero.
+    ///
+    /// # Errors
+    /// As [`ParamScaler::new`].
+    pub fn unscaled(obs_dim: usize, param_low: Vec<Vec<f32>>, param_high: Vec<Vec<f32>>) -> Result<Self, WrapperError> {
+        let params = ParamScaler::new(param_low, param_high)?;
+        Ok(Self { features: Features::Unscaled, state: None, state_dim: obs_dim, params })
     }
 
     /// The agent-side state dimension S (Platform 9, Goal 17).
     pub fn state_dim(&self) -> usize {
-        self.state.dim()
+        self.state_dim
     }
 
     /// The environment's observation dimension (Platform 9, Goal 14).
     pub fn env_obs_dim(&self) -> usize {
         match self.features {
             Features::Goal => GOAL_RAW_STATE_DIM,
-            Features::Platform | Features::Plain => self.state.dim(),
+            Features::Platform | Features::Plain | Features::Unscaled => self.state_dim,
         }
     }
 
@@ -394,9 +410,10 @@ impl DeepView {
         self.params.param_dim()
     }
 
-    /// The observation scaler (over the agent-side state, Goal's added features included).
-    pub fn state_scaler(&self) -> &StateScaler {
-        &self.state
+    /// The observation scaler (over the agent-side state, Goal's added features included);
+    /// `None` for an [`unscaled`](Self::unscaled) view.
+    pub fn state_scaler(&self) -> Option<&StateScaler> {
+        self.state.as_ref()
     }
 
     /// The parameter scaler.
@@ -408,13 +425,17 @@ impl DeepView {
     #[inline]
     fn apply(&self, env_obs: &[f64], mut sink: impl FnMut(usize, f64)) -> Result<(), WrapperError> {
         check_len("environment observation", self.env_obs_dim(), env_obs.len())?;
+        let Some(state) = &self.state else {
+            env_obs.iter().enumerate().for_each(|(i, &v)| sink(i, v));
+            return Ok(());
+        };
         for (i, &v) in env_obs.iter().enumerate() {
-            sink(i, self.state.scale_one(i, v));
+            sink(i, state.scale_one(i, v));
         }
         if self.features == Features::Goal {
             for (j, v) in goal_features(env_obs).into_iter().enumerate() {
                 let i = GOAL_RAW_STATE_DIM + j;
-                sink(i, self.state.scale_one(i, v));
+                sink(i, state.scale_one(i, v));
             }
         }
         Ok(())
@@ -469,7 +490,7 @@ impl DeepView {
     /// * Goal: kick-to x = `0.5·s₁₀ + 0.0625·s₁₄ − 0.375`, kick-to y = `(5/6)·s₁₁ + (1/9)·s₁₅`
     ///   (raw: `2.5 + bx + 1.25·dx` and `(5/6)·by + (5/3)·dy`), and the shoots' biases
     ///   `±6.01/7.01` (raw ±6.01), every other weight 0;
-    /// * a [`from_bounds`](Self::from_bounds) view: zeros.
+    /// * a [`from_bounds`](Self::from_bounds) or [`unscaled`](Self::unscaled) view: zeros.
     pub fn initial_passthrough(&self) -> (Vec<f32>, Vec<f32>) {
         let (p, s) = (self.param_dim(), self.state_dim());
         let mut w = vec![0.0f32; p * s];
@@ -493,7 +514,7 @@ impl DeepView {
                     *o = v as f32;
                 }
             }
-            Features::Plain => {}
+            Features::Plain | Features::Unscaled => {}
         }
         (w, b)
     }
