@@ -5,7 +5,7 @@ use pamdp_core::{Learner, ParamError};
 use pamdp_deep::learner::{DeepLearner, DeepState, PHASE};
 use pamdp_deep::preset::{self, DeepAlgorithm, DeepPreset, NAMES};
 use pamdp_deep::replay::ReplayMemory;
-use pamdp_domains::{Domain, Variant};
+use pamdp_domains::{Domain, EnvSpec, HARD_MOVE_ACTUATORS, Variant};
 use serde_json::Value;
 
 use crate::linear_family::read;
@@ -53,21 +53,31 @@ impl Family for DeepFamily {
     fn preset_for(
         &self,
         algorithm: &str,
-        domain: Domain,
-        variant: Variant,
+        env: &EnvSpec,
         schedule: Option<&str>,
     ) -> Result<&'static str, NoPresetError> {
-        if variant != Variant::GymPort {
-            return Err(NoPresetError::Family(Box::new(NoDeepPreset(variant))));
+        if env.variant != Variant::GymPort {
+            return Err(NoPresetError::Family(Box::new(NoDeepPreset(env.variant))));
         }
         let fixed = matches!(schedule, Some("fixed"));
-        let domain = match domain {
-            Domain::Goal => "goal",
-            Domain::Platform => "platform",
+        // Hard Move's presets are per number of actuators (`hard-move4-…`, …).
+        let stem = match env.domain {
+            Domain::HardMove => format!("hard-move{}", env.n_actuators.unwrap_or(HARD_MOVE_ACTUATORS)),
+            other => other.as_str().to_owned(),
         };
-        let name = if fixed { format!("{domain}-{algorithm}-fixed") } else { format!("{domain}-{algorithm}") };
+        let name = if fixed { format!("{stem}-{algorithm}-fixed") } else { format!("{stem}-{algorithm}") };
         NAMES.iter().copied().find(|n| *n == name).ok_or_else(|| {
-            NoPresetError::Family(format!("no deep preset `{name}` (schedule `fixed` exists for paddpg only)").into())
+            let others: Vec<&str> =
+                NAMES.iter().copied().filter(|n| n.strip_prefix(&stem).is_some_and(|r| r.starts_with('-'))).collect();
+            NoPresetError::Family(
+                format!(
+                    "no deep preset `{name}` (schedule `fixed` exists for paddpg on goal and platform only; \
+                     MP-DQN and SP-DQN have presets up to 16 discrete actions); the deep presets for {}: {}",
+                    env.domain.title(),
+                    others.join(", ")
+                )
+                .into(),
+            )
         })
     }
 

@@ -2,7 +2,7 @@
 //! and fixed-parameter Sarsa learners.
 
 use pamdp_core::{Learner, ParamError};
-use pamdp_domains::{Domain, Variant};
+use pamdp_domains::EnvSpec;
 use pamdp_linear::presets::{self, ALIASES, NAMES};
 use pamdp_linear::{Algorithm, LinearLearner, LinearState, Phase, Preset};
 use serde::Deserialize;
@@ -57,11 +57,11 @@ impl Family for LinearFamily {
     fn preset_for(
         &self,
         algorithm: &str,
-        domain: Domain,
-        variant: Variant,
+        env: &EnvSpec,
         schedule: Option<&str>,
     ) -> Result<&'static str, NoPresetError> {
-        presets::preset_for(algorithm, domain, variant, schedule).map_err(|e| NoPresetError::Family(Box::new(e)))
+        presets::preset_for(algorithm, env.domain, env.variant, schedule)
+            .map_err(|e| NoPresetError::Family(Box::new(e)))
     }
 
     fn builtin(&self, name: &str) -> Option<Value> {

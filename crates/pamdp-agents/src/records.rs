@@ -21,6 +21,10 @@ pub enum Metric {
     Goal,
     /// The fraction of the level's distance covered, which is the return (Platform).
     Distance,
+    /// The success indicator of the later literature's domains, as HyAR and H-PPO report them:
+    /// 1 for an episode that ended in the task's success (a goal, the target reached or the
+    /// point caught), else 0.
+    Success,
 }
 
 impl Metric {
@@ -29,14 +33,18 @@ impl Metric {
         match domain {
             Domain::Goal => Metric::Goal,
             Domain::Platform => Metric::Distance,
+            Domain::Moving | Domain::Sliding | Domain::HardGoal | Domain::CatchPoint | Domain::HardMove => {
+                Metric::Success
+            }
         }
     }
 
-    /// The metric's name in configs and reports: `goal` or `distance`.
+    /// The metric's name in configs and reports: `goal`, `distance` or `success`.
     pub fn name(self) -> &'static str {
         match self {
             Metric::Goal => "goal",
             Metric::Distance => "distance",
+            Metric::Success => "success",
         }
     }
 }
@@ -70,7 +78,7 @@ impl EpisodeRow {
             ret: record.ret,
             success: record.success,
             distance: match metric {
-                Metric::Goal => None,
+                Metric::Goal | Metric::Success => None,
                 Metric::Distance => Some(record.ret),
             },
             decisions: record.decisions,
@@ -78,11 +86,11 @@ impl EpisodeRow {
         }
     }
 
-    /// The episode's value of `metric`: 1 or 0 for [`Metric::Goal`]; the distance (or the return
-    /// when the row has none) for [`Metric::Distance`].
+    /// The episode's value of `metric`: 1 or 0 for [`Metric::Goal`] and [`Metric::Success`]; the
+    /// distance (or the return when the row has none) for [`Metric::Distance`].
     pub fn metric(&self, metric: Metric) -> f64 {
         match metric {
-            Metric::Goal => f64::from(u8::from(self.success)),
+            Metric::Goal | Metric::Success => f64::from(u8::from(self.success)),
             Metric::Distance => self.distance.unwrap_or(self.ret),
         }
     }
@@ -239,6 +247,8 @@ mod tests {
         assert_eq!(Metric::for_domain(Domain::Platform), Metric::Distance);
         assert_eq!(Metric::Goal.name(), "goal");
         assert_eq!(Metric::Distance.name(), "distance");
+        assert_eq!(Metric::for_domain(Domain::HardMove), Metric::Success);
+        assert_eq!(Metric::Success.name(), "success");
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! [`Family`] entry here (see `docs/architecture.md`).
 
 use pamdp_core::{Learner, ParamError};
-use pamdp_domains::{Domain, EnvSpec, Variant};
+use pamdp_domains::EnvSpec;
 use serde_json::Value;
 
 use crate::deep_family::DeepFamily;
@@ -32,16 +32,11 @@ pub trait Family: Sync {
     /// The phase labels its learners' records use.
     fn phases(&self) -> &'static [&'static str];
 
-    /// The name of its built-in preset of `algorithm` on `domain` in `variant`, with the family's
-    /// `schedule` option if the algorithm has several (e.g. Q-PAMDP's `1` or `inf`); why there is
-    /// none otherwise.
-    fn preset_for(
-        &self,
-        algorithm: &str,
-        domain: Domain,
-        variant: Variant,
-        schedule: Option<&str>,
-    ) -> Result<&'static str, NoPresetError>;
+    /// The name of its built-in preset of `algorithm` on the environment `env` (its domain,
+    /// variant and Hard Move's number of actuators), with the family's `schedule` option if the
+    /// algorithm has several (e.g. Q-PAMDP's `1` or `inf`); why there is none otherwise.
+    fn preset_for(&self, algorithm: &str, env: &EnvSpec, schedule: Option<&str>)
+    -> Result<&'static str, NoPresetError>;
 
     /// The definition of the built-in preset `name` (a current name, not an alias).
     fn builtin(&self, name: &str) -> Option<Value>;
@@ -151,18 +146,13 @@ pub fn lookup(name: &str) -> Option<(&'static str, &'static dyn Family)> {
     })
 }
 
-/// The built-in preset of `algorithm` on `domain` in `variant` (see [`Family::preset_for`]).
-pub fn preset_for(
-    algorithm: &str,
-    domain: Domain,
-    variant: Variant,
-    schedule: Option<&str>,
-) -> Result<&'static str, NoPresetError> {
+/// The built-in preset of `algorithm` on the environment `env` (see [`Family::preset_for`]).
+pub fn preset_for(algorithm: &str, env: &EnvSpec, schedule: Option<&str>) -> Result<&'static str, NoPresetError> {
     let family = family_of_algorithm(algorithm).ok_or_else(|| NoPresetError::UnknownAlgorithm {
         algorithm: algorithm.to_owned(),
         known: algorithms().collect::<Vec<_>>().join(", "),
     })?;
-    family.preset_for(algorithm, domain, variant, schedule)
+    family.preset_for(algorithm, env, schedule)
 }
 
 /// Every phase label of every family.

@@ -3,6 +3,8 @@
 //! they did, and bad files are refused with errors naming the file and the problem.
 
 use std::ops::ControlFlow;
+
+mod common;
 use std::path::{Path, PathBuf};
 
 use pamdp_agents::agent_file::AGENT_FORMAT_VERSION;
@@ -74,7 +76,7 @@ fn version_1_files_load_and_act_as_they_did() {
 fn every_preset_round_trips_and_trains_on_as_if_never_saved() {
     let dir = tempfile::tempdir().unwrap();
     for name in registry::preset_names() {
-        let preset = AgentPreset::builtin(name).unwrap();
+        let preset = common::test_sized(name);
         let mut session = Session::new(preset.clone(), 4).unwrap();
         let mut twin = Session::new(preset, 4).unwrap();
         records(&mut session, 57);

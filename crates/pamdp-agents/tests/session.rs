@@ -5,6 +5,8 @@
 use std::collections::BTreeSet;
 use std::ops::ControlFlow;
 
+mod common;
+
 use pamdp_agents::{AgentPreset, Seeds, Session, registry};
 use pamdp_core::{EpisodeRecord, ObservationError, ParamAction, TrainStop};
 
@@ -122,8 +124,9 @@ fn observations_of_the_wrong_length_or_not_finite_are_refused() {
 fn every_record_carries_one_of_its_familys_phases_and_every_phase_occurs() {
     let mut used = BTreeSet::new();
     for name in registry::preset_names() {
-        let mut s = session(name, 1);
-        let budget = AgentPreset::builtin(name).unwrap().min_episodes() + 120;
+        let preset = common::test_sized(name);
+        let budget = preset.min_episodes() + 120;
+        let mut s = Session::new(preset, 1).unwrap();
         let seen: BTreeSet<&str> = train(&mut s, budget, None).iter().map(|r| r.phase).collect();
         let phases: BTreeSet<&str> = s.phases().iter().copied().collect();
         assert!(!seen.is_empty() && seen.is_subset(&phases), "{name}: {seen:?} not within {phases:?}");

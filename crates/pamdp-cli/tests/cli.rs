@@ -1,6 +1,7 @@
 //! The `pamdp` binary end to end: replay against the bundled golden files, its error
 //! reporting, bench-env and demo.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -25,6 +26,61 @@ fn replay_check_passes_on_the_bundled_golden_files() {
         assert!(stdout.contains(&format!("{domain}: 120/120 episodes match")), "{stdout}");
         assert!(stdout.contains("RESULT: PASS"));
     }
+}
+
+#[test]
+fn replay_check_passes_on_the_later_domains_recordings_and_names_a_difference() {
+    let envs = ["Moving-v0", "Sliding-v0", "HardGoal", "CatchPoint", "HardMove-n4", "HardMove-n6", "HardMove-n8"];
+    for env in envs.into_iter().chain(["HardMove-n10"]) {
+        let file = golden(&format!("hybrid/{env}.jsonl.gz"));
+        let out = pamdp(&["replay", file.to_str().unwrap(), "--check"]);
+        let stdout = text(&out.stdout);
+        assert!(out.status.success(), "{env}: {stdout}{}", text(&out.stderr));
+        assert!(stdout.contains(&format!("{env}: 60/60 episodes match")), "{stdout}");
+        assert!(stdout.contains("tolerance (later domains): 1e-9") && stdout.contains("RESULT: PASS"), "{stdout}");
+    }
+    // One reward of the first episode moved by 1e-6: over the tolerance, named with its place.
+    let recorded = gunzip(&golden("hybrid/CatchPoint.jsonl.gz"));
+    let mut episode: serde_json::Value = serde_json::from_str(recorded.lines().next().unwrap()).unwrap();
+    let reward = episode["steps"][0]["reward"].as_f64().unwrap();
+    episode["steps"][0]["reward"] = serde_json::json!(reward + 1e-6);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("changed.jsonl");
+    std::fs::write(&path, format!("{episode}\n")).unwrap();
+    let out = pamdp(&["replay", path.to_str().unwrap(), "--check"]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("CatchPoint: 0/1 episodes match; first mismatch: line 1"), "{stdout}");
+    assert!(stdout.contains("step 0 reward: expected") && stdout.contains("RESULT: FAIL"), "{stdout}");
+}
+
+#[test]
+fn replay_writes_the_later_domains_candidates_in_the_recordings_layout() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("hm.jsonl");
+    let file = golden("hybrid/HardMove-n6.jsonl.gz");
+    let out = pamdp(&["replay", file.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let replayed = std::fs::read_to_string(&out_path).unwrap();
+    let recorded = gunzip(&file);
+    assert_eq!(replayed.lines().count(), 60);
+    for (mine, theirs) in replayed.lines().zip(recorded.lines()) {
+        let (mine, theirs): (serde_json::Value, serde_json::Value) =
+            (serde_json::from_str(mine).unwrap(), serde_json::from_str(theirs).unwrap());
+        assert_eq!((&mine["env"], &mine["seed"]), (&theirs["env"], &theirs["seed"]));
+        let steps = mine["steps"].as_array().unwrap();
+        assert_eq!(steps.len(), theirs["steps"].as_array().unwrap().len());
+        for key in ["action", "params", "obs", "reward", "terminated", "truncated", "state"] {
+            assert!(steps.iter().all(|s| s.get(key).is_some()), "{key}");
+        }
+    }
+}
+
+/// The text of a gzipped file.
+fn gunzip(path: &Path) -> String {
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(std::fs::File::open(path).unwrap()).read_to_string(&mut text).unwrap();
+    text
 }
 
 #[test]
@@ -139,7 +195,18 @@ fn demo_summarises_every_domain_and_variant() {
     let out = pamdp(&["demo", "--episodes", "50"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
-    for row in ["goal      gym-port", "goal      original", "platform  gym-port", "platform  original"] {
+    for row in [
+        "goal        gym-port",
+        "goal        original",
+        "platform    gym-port",
+        "platform    original",
+        "moving      -",
+        "sliding     -",
+        "hard-goal   -",
+        "catch-point -",
+        "hard-move   n=4",
+        "hard-move   n=10",
+    ] {
         assert!(stdout.contains(row), "{stdout}");
     }
 }

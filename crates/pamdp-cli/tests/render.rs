@@ -43,6 +43,29 @@ fn render_from_a_replay_writes_and_lists_the_files() {
 }
 
 #[test]
+fn render_draws_the_later_domains_recordings_and_presets() {
+    for (env, title) in [("Moving-v0", "moving"), ("HardGoal", "hard-goal"), ("HardMove-n8", "hard-move")] {
+        let dir = tempfile::tempdir().unwrap();
+        let file = golden(&format!("hybrid/{env}.jsonl.gz"));
+        let out = pamdp(&[
+            "render",
+            "--replay",
+            file.to_str().unwrap(),
+            "--episode",
+            "2",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ]);
+        check_files(&out, dir.path());
+        assert!(String::from_utf8_lossy(&out.stdout).starts_with(&format!("{title} episode:")), "{env}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = pamdp(&["render", "--preset", "catch-point-pdqn", "--out", dir.path().to_str().unwrap()]);
+    check_files(&out, dir.path());
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("catch-point episode:"));
+}
+
+#[test]
 fn render_from_a_preset_writes_and_lists_the_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = pamdp(&[

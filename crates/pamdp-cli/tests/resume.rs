@@ -1,7 +1,9 @@
 //! `pamdp train --resume`: for every preset, 10 000 episodes (a deep preset: its short test
 //! budget) saved and resumed for as many more give byte for byte the episodes (`--out`), the
 //! saved agent (`--save`) and, for a deep agent, its replay memory of the run in one go; and a
-//! resume asks for a consistent command line.
+//! resume asks for a consistent command line. The later domains' deep presets run test-sized
+//! (one hidden layer of 16 instead of HyAR's 256 × 256, which cost milliseconds an update): the
+//! code that saves and resumes is the same at any size.
 
 #[macro_use]
 mod common;
@@ -25,12 +27,37 @@ fn rows(path: &Path) -> Vec<String> {
     std::fs::read_to_string(path).unwrap().lines().skip(1).map(str::to_owned).collect()
 }
 
+/// The later domains' deep preset `preset` with one hidden layer of 16, batches of 16 and a
+/// 16-step warm-up, written to `dir/preset.json`; `None` for the other presets.
+fn test_sized(dir: &Path, preset: &str) -> Option<std::path::PathBuf> {
+    let out = pamdp(&["presets", preset]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut definition: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    if ["goal", "platform"].contains(&definition["env"]["domain"].as_str().unwrap_or_default())
+        || definition["algorithm"].get("layers").is_none()
+    {
+        return None;
+    }
+    let algorithm = &mut definition["algorithm"];
+    algorithm["layers"] = serde_json::json!([16]);
+    algorithm["batch_size"] = serde_json::json!(16);
+    algorithm["initial_memory_threshold"] = serde_json::json!(16);
+    let path = dir.join("preset.json");
+    std::fs::write(&path, definition.to_string()).unwrap();
+    Some(path)
+}
+
 fn check(preset: &str) {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let half = common::deep_budget(preset).unwrap_or(10_000);
-    train(d, "whole", &["--preset", preset, "--seed", "3"], 2 * half);
-    train(d, "first", &["--preset", preset, "--seed", "3"], half);
+    let file = test_sized(d, preset);
+    let start = match &file {
+        Some(path) => vec!["--preset-file", path.to_str().unwrap(), "--seed", "3"],
+        None => vec!["--preset", preset, "--seed", "3"],
+    };
+    train(d, "whole", &start, 2 * half);
+    train(d, "first", &start, half);
     let first = d.join("first.json");
     train(d, "second", &["--resume", first.to_str().unwrap()], half);
     let mut halves = rows(&d.join("first.csv"));

@@ -442,7 +442,7 @@ fn paddpg_params(domain: Domain, store_terminals: bool) -> PaddpgParams {
     }
 }
 
-/// A later domain's preset stem: the environment and the default training episodes.
+/// A later domain's preset stem: the environment and each method's default training episodes.
 struct HybridStem {
     /// The stem, e.g. `hard-move6`.
     stem: &'static str,
@@ -450,22 +450,26 @@ struct HybridStem {
     title: &'static str,
     /// The environment.
     env: EnvSpec,
-    /// The default training episodes (`docs/deep.md` §14: at most 5 minutes a run on one core).
-    episodes: u64,
+    /// The default training episodes of `-pdqn`, `-mpdqn`, `-spdqn` and `-paddpg` (0: no such
+    /// preset, MP-DQN and SP-DQN beyond 16 actions), each run about 3 minutes on one core
+    /// here, under 5 with both cores busy (`docs/deep.md` §14.2).
+    episodes: [u64; 4],
 }
 
+/// The later domains' stems, in listing order.
 fn hybrid_stems() -> [HybridStem; 8] {
     let env = |domain| EnvSpec::new(domain, Variant::GymPort);
     let hard_move = |n| EnvSpec { n_actuators: Some(n), ..env(Domain::HardMove) };
+    let stem = |stem, title, env, episodes| HybridStem { stem, title, env, episodes };
     [
-        HybridStem { stem: "moving", title: "Moving (gym-hybrid)", env: env(Domain::Moving), episodes: 3000 },
-        HybridStem { stem: "sliding", title: "Sliding (gym-hybrid)", env: env(Domain::Sliding), episodes: 3000 },
-        HybridStem { stem: "hard-goal", title: "Hard Goal (HyAR)", env: env(Domain::HardGoal), episodes: 5000 },
-        HybridStem { stem: "catch-point", title: "Catch Point (HyAR)", env: env(Domain::CatchPoint), episodes: 5000 },
-        HybridStem { stem: "hard-move4", title: "Hard Move, 4 actuators (HyAR)", env: hard_move(4), episodes: 5000 },
-        HybridStem { stem: "hard-move6", title: "Hard Move, 6 actuators (HyAR)", env: hard_move(6), episodes: 5000 },
-        HybridStem { stem: "hard-move8", title: "Hard Move, 8 actuators (HyAR)", env: hard_move(8), episodes: 5000 },
-        HybridStem { stem: "hard-move10", title: "Hard Move, 10 actuators (HyAR)", env: hard_move(10), episodes: 5000 },
+        stem("moving", "Moving (gym-hybrid)", env(Domain::Moving), [150, 75, 60, 150]),
+        stem("sliding", "Sliding (gym-hybrid)", env(Domain::Sliding), [150, 75, 45, 110]),
+        stem("hard-goal", "Hard Goal (HyAR)", env(Domain::HardGoal), [3000, 480, 400, 3000]),
+        stem("catch-point", "Catch Point (HyAR)", env(Domain::CatchPoint), [550, 700, 700, 1100]),
+        stem("hard-move4", "Hard Move, 4 actuators (HyAR)", hard_move(4), [900, 90, 75, 750]),
+        stem("hard-move6", "Hard Move, 6 actuators (HyAR)", hard_move(6), [550, 0, 0, 480]),
+        stem("hard-move8", "Hard Move, 8 actuators (HyAR)", hard_move(8), [250, 0, 0, 250]),
+        stem("hard-move10", "Hard Move, 10 actuators (HyAR)", hard_move(10), [90, 0, 0, 90]),
     ]
 }
 
@@ -474,8 +478,8 @@ fn hybrid_stems() -> [HybridStem; 8] {
 /// network's) step 10⁻⁴ and the critic's (Q-network's) 10⁻³, target rates 10⁻³ and 10⁻², and
 /// N(0, 0.1²) parameter noise — the Ornstein–Uhlenbeck process with θ = 1, which forgets its
 /// state every step. ε falls from 1 to 0.01 over the first 1000 episodes, as in the reference's
-/// scripts.
-fn hyar_common() -> Common {
+/// scripts, or over the first half of a shorter budget (`episodes`).
+fn hyar_common(episodes: u64) -> Common {
     Common {
         layers: vec![256, 256],
         activation: Activation::Relu,
@@ -483,16 +487,21 @@ fn hyar_common() -> Common {
         gamma: 0.99,
         replay_memory_size: 100_000,
         initial_memory_threshold: 128,
-        exploration: Exploration { ou_theta: 1.0, ou_sigma: 0.1, ..exploration() },
+        exploration: Exploration {
+            ou_theta: 1.0,
+            ou_sigma: 0.1,
+            epsilon_episodes: (episodes / 2).min(1000),
+            ..exploration()
+        },
         clip_grad: 10.0,
         reward_scale: 1.0,
         truncation: Truncation::AsTerminal,
     }
 }
 
-fn hyar_pdqn() -> PdqnParams {
+fn hyar_pdqn(episodes: u64) -> PdqnParams {
     PdqnParams {
-        common: hyar_common(),
+        common: hyar_common(episodes),
         q_optimiser: Optimiser::adam(1e-3),
         param_optimiser: Optimiser::adam(1e-4),
         tau_q: 1e-2,
@@ -503,9 +512,9 @@ fn hyar_pdqn() -> PdqnParams {
     }
 }
 
-fn hyar_paddpg() -> PaddpgParams {
+fn hyar_paddpg(episodes: u64) -> PaddpgParams {
     PaddpgParams {
-        common: hyar_common(),
+        common: hyar_common(episodes),
         actor_optimiser: Optimiser::adam(1e-4),
         critic_optimiser: Optimiser::adam(1e-3),
         tau_actor: 1e-3,
@@ -570,15 +579,26 @@ fn builtin_paper(name: &str) -> Option<DeepPreset> {
 /// A preset of HyAR's settings on a later domain.
 fn builtin_hybrid(name: &str) -> Option<DeepPreset> {
     let stem = hybrid_stems().into_iter().find(|s| name.strip_prefix(s.stem).is_some_and(|r| r.starts_with('-')))?;
-    let (algorithm, what) = match &name[stem.stem.len() + 1..] {
-        "paddpg" => (DeepAlgorithm::Paddpg(hyar_paddpg()), "PA-DDPG (Hausknecht & Stone 2016)"),
-        kind => pdqn_family(kind, hyar_pdqn())?,
+    let kind = &name[stem.stem.len() + 1..];
+    let episodes = match kind {
+        "pdqn" => stem.episodes[0],
+        "mpdqn" => stem.episodes[1],
+        "spdqn" => stem.episodes[2],
+        "paddpg" => stem.episodes[3],
+        _ => 0,
+    };
+    if episodes == 0 {
+        return None;
+    }
+    let (algorithm, what) = match kind {
+        "paddpg" => (DeepAlgorithm::Paddpg(hyar_paddpg(episodes)), "PA-DDPG (Hausknecht & Stone 2016)"),
+        kind => pdqn_family(kind, hyar_pdqn(episodes))?,
     };
     Some(DeepPreset {
         name: name.to_owned(),
         description: format!("{}, {what}, with HyAR's baseline settings (Li et al. 2022)", stem.title),
         env: stem.env,
-        episodes: stem.episodes,
+        episodes,
         algorithm,
     })
 }
@@ -595,6 +615,19 @@ mod tests {
             p.validate().unwrap();
         }
         assert!(builtin("goal-dqn").is_none());
+        for stem in hybrid_stems() {
+            for (kind, episodes) in ["pdqn", "mpdqn", "spdqn", "paddpg"].into_iter().zip(stem.episodes) {
+                let name = format!("{}-{kind}", stem.stem);
+                assert_eq!(NAMES.contains(&name.as_str()), episodes > 0, "{name}");
+                if let Some(p) = builtin(&name) {
+                    assert_eq!(
+                        (p.episodes, p.common().exploration.epsilon_episodes),
+                        (episodes, (episodes / 2).min(1000)),
+                        "{name}"
+                    );
+                }
+            }
+        }
         assert!(builtin("soccer-pdqn").is_none());
     }
 

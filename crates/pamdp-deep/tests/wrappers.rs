@@ -55,8 +55,8 @@ fn bounds_are_the_reference_float32_values() {
         let v = view(domain);
         let b = &file["scale_state_low_high"];
         assert_eq!(b["dtype"], "float32");
-        assert_bits_f32(v.state_scaler().low(), &golden::f32s(&b["low"]), &format!("{domain} state low"));
-        assert_bits_f32(v.state_scaler().high(), &golden::f32s(&b["high"]), &format!("{domain} state high"));
+        assert_bits_f32(v.state_scaler().unwrap().low(), &golden::f32s(&b["low"]), &format!("{domain} state low"));
+        assert_bits_f32(v.state_scaler().unwrap().high(), &golden::f32s(&b["high"]), &format!("{domain} state high"));
         let pb = &file["scaled_parameter_wrapper_bounds"];
         let ps = v.param_scaler();
         assert_bits_f32(ps.low(), &concat_f32s(&pb["low"]), &format!("{domain} parameter low"));
@@ -72,7 +72,7 @@ fn scale_state_cases_match_bit_for_bit() {
     let mut n = 0;
     for domain in ["platform", "goal"] {
         let file = golden::load(&format!("wrappers_{domain}"));
-        let scaler = view(domain).state_scaler().clone();
+        let scaler = view(domain).state_scaler().unwrap().clone();
         for (i, case) in file["scale_state_cases"].as_array().unwrap().iter().enumerate() {
             let input = golden::f64s(&case["in"]);
             let mut out = vec![0.0; scaler.dim()];
@@ -222,6 +222,35 @@ fn a_view_from_bounds_scales_and_starts_at_zero() {
     assert_eq!(back, [0.0, 1.0]);
 }
 
+/// The later domains' views pass the observation on bit for bit and scale each action's
+/// parameters from the environment's own box.
+#[test]
+fn the_later_domains_are_seen_unscaled_with_their_own_parameter_boxes() {
+    use pamdp_domains::{Domain, EnvSpec, Variant};
+    for domain in [Domain::Moving, Domain::Sliding, Domain::HardGoal, Domain::CatchPoint, Domain::HardMove] {
+        let spec = EnvSpec::new(domain, Variant::GymPort);
+        let v = pamdp_deep::learner::view_of(&spec);
+        assert!(v.state_scaler().is_none(), "{domain}");
+        let mut env = spec.live(3);
+        let obs = env.reset(Some(3)).to_vec();
+        assert_eq!((v.env_obs_dim(), v.state_dim()), (obs.len(), obs.len()), "{domain}");
+        assert_eq!(v.num_actions(), env.action_space().num_actions(), "{domain}");
+        let mut seen = vec![0.0; obs.len()];
+        v.observe_f64(&obs, &mut seen).unwrap();
+        assert_eq!(seen, obs, "{domain}: passed on as it is");
+        let (w, b) = v.initial_passthrough();
+        assert!(w.iter().chain(&b).all(|&x| x == 0.0), "{domain}");
+        for (k, action) in env.action_space().actions().iter().enumerate() {
+            let n = action.params.dim();
+            let mut raw = vec![0.0; n];
+            v.unscale(k, &vec![-1.0; n], &mut raw).unwrap();
+            assert_eq!(raw, action.params.low(), "{domain} action {k}: -1 is the box's low end");
+            v.unscale(k, &vec![1.0; n], &mut raw).unwrap();
+            assert_eq!(raw, action.params.high(), "{domain} action {k}: +1 is its high end");
+        }
+    }
+}
+
 #[test]
 fn bad_bounds_and_inputs_are_typed_errors() {
     assert!(matches!(
@@ -312,7 +341,7 @@ fn check_traced_episodes(domain: &str) -> TraceCounts {
                             "GoalObservationWrapper" => input.iter().copied().chain(goal_features(&input)).collect(),
                             "ScaledStateWrapper" => {
                                 let mut out = vec![0.0; input.len()];
-                                v.state_scaler().scale(&input, &mut out).unwrap();
+                                v.state_scaler().unwrap().scale(&input, &mut out).unwrap();
                                 out
                             }
                             other => panic!("{at}: unknown observation wrapper {other}"),

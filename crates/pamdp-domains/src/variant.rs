@@ -114,6 +114,20 @@ impl Domain {
         }
     }
 
+    /// The domain's name in titles and reports: `Goal`, `Platform`, `Moving`, `Sliding`,
+    /// `Hard Goal`, `Catch Point`, `Hard Move`.
+    pub fn title(self) -> &'static str {
+        match self {
+            Domain::Goal => "Goal",
+            Domain::Platform => "Platform",
+            Domain::Moving => "Moving",
+            Domain::Sliding => "Sliding",
+            Domain::HardGoal => "Hard Goal",
+            Domain::CatchPoint => "Catch Point",
+            Domain::HardMove => "Hard Move",
+        }
+    }
+
     /// Whether the domain is one of the paper's, with two reference variants.
     pub fn has_variants(self) -> bool {
         Domain::PAPER.contains(&self)

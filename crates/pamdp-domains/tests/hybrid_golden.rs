@@ -255,6 +255,9 @@ fn every_recorded_episode_replays_through_the_factory() {
                     "{what}"
                 );
             }
+            let candidate = serde_json::to_value(&replayed).unwrap();
+            let checked = pamdp_domains::replay::compare_hybrid(&candidate, recorded, TOL);
+            assert_eq!(checked, Ok(()), "{name} episode {e}: the checker's comparison");
             lines.push_str(&serde_json::to_string(&replayed).unwrap());
             lines.push('\n');
         }

@@ -14,11 +14,11 @@ use crate::report::{AGREEMENT_FLOOR, agreement, domain_name, pm};
 use crate::summary::Stats;
 
 /// A greedy level below which a run counts as stuck (Platform: less than half the level covered;
-/// Goal: fewer than one goal in ten).
+/// elsewhere: fewer than one success in ten).
 fn stuck_below(domain: Domain) -> f64 {
     match domain {
-        Domain::Goal => 0.1,
         Domain::Platform => 0.5,
+        _ => 0.1,
     }
 }
 
@@ -38,6 +38,7 @@ fn level_name(domain: Domain) -> &'static str {
     match domain {
         Domain::Goal => "goal probability",
         Domain::Platform => "return",
+        _ => "success rate",
     }
 }
 

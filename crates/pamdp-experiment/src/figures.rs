@@ -29,12 +29,12 @@ pub enum PlotMetric {
 }
 
 impl PlotMetric {
-    /// The metric a domain's greedy evaluations are judged by: Goal's goal probability
-    /// (success rate), Platform's return.
+    /// The metric a domain's greedy evaluations are judged by: Platform's return; elsewhere the
+    /// success rate (Goal's goal probability).
     pub fn greedy_level(domain: Domain) -> Self {
         match domain {
-            Domain::Goal => Self::GreedySuccess,
             Domain::Platform => Self::GreedyReturn,
+            _ => Self::GreedySuccess,
         }
     }
 
@@ -100,11 +100,14 @@ pub fn load_curves(results: &[&ExperimentResult]) -> Result<Vec<MethodCurves>, E
 }
 
 /// The figure layout for `metric` on `domain`: the paper's axes (ORIG's plotting code: Goal
-/// y ∈ [0, 0.475] with error bars every 2000 episodes, Platform y ∈ [0, 0.8] every 5000).
+/// y ∈ [0, 0.475] with error bars every 2000 episodes, Platform y ∈ [0, 0.8] every 5000); the
+/// later domains' success rate in [0, 1], error bars every 500 episodes.
 pub fn figure(domain: Domain, metric: PlotMetric, title: Option<&str>) -> Figure {
-    let (name, quantity, y_max, bars) = match domain {
-        Domain::Goal => ("Goal", "goal probability", 0.475, 2000.0),
-        Domain::Platform => ("Platform", "fraction of the distance", 0.8, 5000.0),
+    let name = domain.title();
+    let (quantity, y_max, bars) = match domain {
+        Domain::Goal => ("goal probability", 0.475, 2000.0),
+        Domain::Platform => ("fraction of the distance", 0.8, 5000.0),
+        _ => ("success rate", 1.0, 500.0),
     };
     let (what, y_label, y_range, error_bars_every) = match metric {
         PlotMetric::Cumulative => (
@@ -134,6 +137,7 @@ fn success_name(domain: Domain) -> &'static str {
     match domain {
         Domain::Goal => "goal probability",
         Domain::Platform => "success rate (end reached)",
+        _ => "success rate",
     }
 }
 

@@ -163,10 +163,7 @@ fn header(md: &mut String, request: &ReproduceRequest, total: f64) {
 
 /// The domain's name as the reports write it.
 pub(crate) fn domain_name(domain: Domain) -> &'static str {
-    match domain {
-        Domain::Goal => "Goal",
-        Domain::Platform => "Platform",
-    }
+    domain.title()
 }
 
 fn domain_section(md: &mut String, domain: Domain, rows: &[&Row]) {
@@ -174,6 +171,7 @@ fn domain_section(md: &mut String, domain: Domain, rows: &[&Row]) {
     let greedy = match domain {
         Domain::Goal => "greedy P(goal) · return",
         Domain::Platform => "greedy return",
+        _ => "greedy success rate · return",
     };
     let _ = writeln!(md, "## {name}\n");
     let _ = writeln!(md, "![{name}: cumulative mean]({0}.png) ![{name}: greedy]({0}-greedy.png)\n", domain.as_str());
@@ -186,8 +184,8 @@ fn domain_section(md: &mut String, domain: Domain, rows: &[&Row]) {
         let paper = r.published.map_or("—".to_owned(), percent);
         let greedy = match (domain, &r.greedy) {
             (_, None) => "—".to_owned(),
-            (Domain::Goal, Some((success, ret))) => format!("{} · {}", pm(success), pm(ret)),
             (Domain::Platform, Some((_, ret))) => pm(ret),
+            (_, Some((success, ret))) => format!("{} · {}", pm(success), pm(ret)),
         };
         let _ = writeln!(
             md,

@@ -30,6 +30,28 @@ fn every_deep_config_resolves_with_the_reference_protocol() {
     assert_eq!(names, want);
 }
 
+#[test]
+fn every_later_domain_has_a_pdqn_config_on_its_presets_budget() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/hybrid");
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let c = ResolvedConfig::load(&path, CliOverrides::default()).unwrap_or_else(|e| panic!("{e}"));
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        assert_eq!((c.name.as_str(), c.preset.name()), (stem.as_str(), stem.as_str()), "{}", path.display());
+        assert_eq!((c.runs, c.episodes), (5, c.preset.episodes()), "{stem}: five runs of the preset's budget");
+        assert_eq!((c.evaluation.every, c.evaluation.episodes), (0, 1000), "{stem}");
+        names.push(stem);
+    }
+    names.sort();
+    let mut want: Vec<String> =
+        ["moving", "sliding", "hard-goal", "catch-point", "hard-move4", "hard-move6", "hard-move8", "hard-move10"]
+            .map(|d| format!("{d}-pdqn"))
+            .to_vec();
+    want.sort();
+    assert_eq!(names, want);
+}
+
 /// The `episodes` column of `eval/run-000.csv`.
 fn eval_lengths(dir: &Path) -> Vec<(u64, u64)> {
     let text = std::fs::read_to_string(dir.join("eval/run-000.csv")).unwrap();

@@ -197,6 +197,12 @@ pub enum NoPreset {
         /// The kind given.
         algorithm: String,
     },
+    /// A domain the linear learners have no preset for (only the paper's Goal and Platform).
+    #[error("the linear learners' presets are for goal and platform, not {domain}")]
+    NotAPaperDomain {
+        /// The domain asked for.
+        domain: Domain,
+    },
 }
 
 /// The built-in preset of `algorithm` (`qpamdp`, `direct-enac`, `fixed-sarsa`) on `domain` in
@@ -209,6 +215,9 @@ pub fn preset_for(
     variant: Variant,
     schedule: Option<&str>,
 ) -> Result<&'static str, NoPreset> {
+    if !domain.has_variants() {
+        return Err(NoPreset::NotAPaperDomain { domain });
+    }
     let stem = match (algorithm, variant, schedule) {
         ("qpamdp", Variant::Original, None | Some("1")) => "qpamdp1-orig",
         ("qpamdp", Variant::Original, Some("inf")) => "qpamdp-inf-orig",

@@ -41,6 +41,7 @@ fn the_fourier_bases_have_the_sizes_the_references_count() {
             (Domain::Platform, Variant::Original) => 171,
             // (6 + 1)⁴: the full order-6 basis over 4 variables.
             (Domain::Platform, Variant::GymPort) => 2401,
+            (other, _) => panic!("{}: the linear presets are on goal and platform, not {other}", p.name),
         };
         assert_eq!(n, expected, "{}", p.name);
     }
@@ -228,6 +229,11 @@ fn impossible_choices_say_why() {
         choose("fixed-sarsa", Variant::Original, Some("inf")),
         Err(NoPreset::NoScheduleChoice { algorithm: "fixed-sarsa".into() })
     );
+    for domain in [Domain::Moving, Domain::HardMove] {
+        let err = presets::preset_for("qpamdp", domain, Variant::GymPort, None).unwrap_err();
+        assert_eq!(err, NoPreset::NotAPaperDomain { domain });
+        assert!(err.to_string().contains(&format!("not {domain}")), "{err}");
+    }
     assert_eq!(choose("qpamdp", Variant::Original, Some("2")), Err(NoPreset::UnknownSchedule { schedule: "2".into() }));
     assert_eq!(choose("pdqn", Variant::Original, None), Err(NoPreset::UnknownAlgorithm { algorithm: "pdqn".into() }));
 }

@@ -14,9 +14,9 @@ use pyo3::types::PyDict;
 
 use pamdp_agents::{AgentPreset, Session, registry};
 use pamdp_core::{EpisodeRecord, ObservationError, ParamAction, Weights};
-use pamdp_domains::{Domain, Variant};
 use pamdp_render::{RenderOptions, check_size, record_policy, render_episode};
 
+use crate::core_env::env_spec;
 use crate::env_agent::is_env_agent_file;
 use crate::errors::{agent_file_error, chain, eval_error, learn_error, preset_error, render_error, value_error};
 use crate::sink::{PySink, records_to_columns};
@@ -41,8 +41,9 @@ pub fn resolve_preset(name: &str, overrides_json: Option<&str>) -> PyResult<Agen
 }
 
 /// Every built-in preset, in `pamdp presets` order, as a dict: `name`, `description`,
-/// `family`, `algorithm`, `domain`, `variant`, `episodes` (its default budget) and
-/// `min_episodes` (the shortest run that reaches the algorithm's first update).
+/// `family`, `algorithm`, `domain`, `variant`, `n_actuators` (Hard Move's, else `None`),
+/// `episodes` (its default budget) and `min_episodes` (the shortest run that reaches the
+/// algorithm's first update).
 #[pyfunction]
 pub fn presets(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
     registry::preset_names()
@@ -56,6 +57,7 @@ pub fn presets(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
             dict.set_item("algorithm", preset.algorithm())?;
             dict.set_item("domain", env.domain.as_str())?;
             dict.set_item("variant", env.variant.as_str())?;
+            dict.set_item("n_actuators", env.n_actuators)?;
             dict.set_item("episodes", preset.episodes())?;
             dict.set_item("min_episodes", preset.min_episodes())?;
             Ok(dict)
@@ -89,14 +91,20 @@ impl CoreAgent {
         Session::new(preset, seed).map(Self::of).map_err(preset_error)
     }
 
-    /// The name of the built-in preset of `algorithm` on `domain` in `variant`; `schedule` picks
-    /// Q-PAMDP's `"1"` or `"inf"`.
+    /// The name of the built-in preset of `algorithm` on `domain` in `variant` with
+    /// `n_actuators` (Hard Move only, as `CoreEnv` takes them); `schedule` picks Q-PAMDP's `"1"`
+    /// or `"inf"`, or PA-DDPG's `"fixed"`.
     #[staticmethod]
-    #[pyo3(signature = (algorithm, domain, variant, schedule = None))]
-    fn preset_for(algorithm: &str, domain: &str, variant: &str, schedule: Option<&str>) -> PyResult<&'static str> {
-        let domain: Domain = domain.parse().map_err(value_error)?;
-        let variant: Variant = variant.parse().map_err(value_error)?;
-        registry::preset_for(algorithm, domain, variant, schedule).map_err(value_error)
+    #[pyo3(signature = (algorithm, domain, variant, schedule = None, n_actuators = None))]
+    fn preset_for(
+        algorithm: &str,
+        domain: &str,
+        variant: &str,
+        schedule: Option<&str>,
+        n_actuators: Option<i64>,
+    ) -> PyResult<&'static str> {
+        let spec = env_spec(domain, variant, n_actuators)?;
+        registry::preset_for(algorithm, &spec, schedule).map_err(value_error)
     }
 
     /// Trains `episodes` episodes with the GIL released and returns their record columns:
@@ -268,6 +276,12 @@ impl CoreAgent {
     #[getter]
     fn variant(&self) -> &'static str {
         self.session.env_spec().variant.as_str()
+    }
+
+    /// Hard Move's number of actuators (`None` for the other domains).
+    #[getter]
+    fn n_actuators(&self) -> Option<u32> {
+        self.session.env_spec().n_actuators
     }
 
     /// The seed the agent's streams were derived from.

@@ -6,7 +6,7 @@
 
 use numpy::ndarray::ArrayView2;
 use pamdp_core::{ActionError, EnvError, ParamAction, ParamActionSpace, unknown_action};
-use pamdp_domains::{BoxedEnv, Domain, EnvSpec, Variant};
+use pamdp_domains::{BoxedEnv, Domain, EnvSpec};
 use rayon::prelude::*;
 
 use crate::actions::shape_text;
@@ -196,7 +196,7 @@ fn write_f32(out: &mut [f32], values: &[f64]) {
     }
 }
 
-/// N live simulators of one domain and variant, stepped on one thread or on a pool of them
+/// N live simulators of one environment ([`EnvSpec`]), stepped on one thread or on a pool of them
 /// (each copy owns its random stream, so the results do not depend on the number of threads).
 pub struct BatchSim {
     copies: Vec<Instance>,
@@ -209,17 +209,10 @@ pub struct BatchSim {
 }
 
 impl BatchSim {
-    /// `n` copies of `domain` in `variant`, each truncated after `limit` decisions (`None`: only
-    /// the simulator's own limit), stepped on `threads` threads (1: the caller's). No episode
-    /// runs until [`BatchSim::reset`].
-    pub fn new(
-        domain: Domain,
-        variant: Variant,
-        n: usize,
-        limit: Option<u32>,
-        threads: usize,
-    ) -> Result<Self, BatchError> {
-        let spec = EnvSpec::new(domain, variant);
+    /// `n` copies of `spec` (checked by [`EnvSpec::validate`]), each truncated after `limit`
+    /// decisions (`None`: only the simulator's own limit), stepped on `threads` threads (1: the
+    /// caller's). No episode runs until [`BatchSim::reset`].
+    pub fn new(spec: EnvSpec, n: usize, limit: Option<u32>, threads: usize) -> Result<Self, BatchError> {
         let copies: Vec<Instance> = (0..n)
             .map(|i| {
                 let env = spec.live(i as u64);
@@ -242,7 +235,7 @@ impl BatchSim {
             obs_dim: first.map_or(0, |env| env.observation_space().dim()),
             max_dim: first.map_or(0, |env| env.action_space().max_param_dim()),
             copies,
-            domain,
+            domain: spec.domain,
             limit,
             started: false,
             pool,
@@ -383,6 +376,7 @@ impl BatchSim {
 #[cfg(test)]
 mod tests {
     use numpy::ndarray::Array2;
+    use pamdp_domains::Variant;
 
     use super::*;
 
@@ -393,7 +387,7 @@ mod tests {
 
     #[test]
     fn each_copy_steps_as_a_single_env_with_the_same_seed() {
-        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 3, None, 1).unwrap();
+        let mut batch = BatchSim::new(EnvSpec::new(Domain::Platform, Variant::GymPort), 3, None, 1).unwrap();
         let first = batch.reset(&[Some(10), Some(11), Some(12)]).unwrap();
         let params = compact(&[&[20.0], &[300.0], &[5.0]]);
         let out = batch.step(&[0, 1, 0], &BatchParams::Compact(params.view())).unwrap();
@@ -410,7 +404,7 @@ mod tests {
 
     #[test]
     fn an_ended_copy_is_reset_on_the_next_call_and_reports_reward_zero() {
-        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, Some(1), 1).unwrap();
+        let mut batch = BatchSim::new(EnvSpec::new(Domain::Platform, Variant::GymPort), 2, Some(1), 1).unwrap();
         batch.reset(&[Some(1), Some(2)]).unwrap();
         let params = compact(&[&[10.0], &[10.0]]);
         let ended = batch.step(&[0, 0], &BatchParams::Compact(params.view())).unwrap();
@@ -425,8 +419,8 @@ mod tests {
 
     #[test]
     fn the_per_action_layout_reads_the_chosen_actions_array() {
-        let mut a = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 1).unwrap();
-        let mut b = BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 1).unwrap();
+        let mut a = BatchSim::new(EnvSpec::new(Domain::Goal, Variant::GymPort), 2, None, 1).unwrap();
+        let mut b = BatchSim::new(EnvSpec::new(Domain::Goal, Variant::GymPort), 2, None, 1).unwrap();
         a.reset(&[Some(3), Some(4)]).unwrap();
         b.reset(&[Some(3), Some(4)]).unwrap();
         let kick = Array2::from_shape_vec((2, 2), vec![10.0, 1.0, 99.0, 99.0]).unwrap();
@@ -443,7 +437,7 @@ mod tests {
 
     #[test]
     fn a_bad_action_moves_no_copy() {
-        let mut batch = BatchSim::new(Domain::Platform, Variant::GymPort, 2, None, 1).unwrap();
+        let mut batch = BatchSim::new(EnvSpec::new(Domain::Platform, Variant::GymPort), 2, None, 1).unwrap();
         let start = batch.reset(&[Some(1), Some(2)]).unwrap();
         let state0 = batch.state(0).unwrap().to_vec();
         let nan = compact(&[&[10.0], &[f64::NAN]]);
@@ -467,7 +461,7 @@ mod tests {
 
     #[test]
     fn stepping_before_reset_is_an_error() {
-        let mut batch = BatchSim::new(Domain::Goal, Variant::Original, 1, None, 1).unwrap();
+        let mut batch = BatchSim::new(EnvSpec::new(Domain::Goal, Variant::Original), 1, None, 1).unwrap();
         let params = compact(&[&[0.0, 0.0]]);
         assert_eq!(batch.step(&[0], &BatchParams::Compact(params.view())), Err(BatchError::NeedsReset));
     }
@@ -475,7 +469,7 @@ mod tests {
     #[test]
     fn results_do_not_depend_on_the_number_of_threads() {
         let run = |threads| {
-            let mut batch = BatchSim::new(Domain::Goal, Variant::GymPort, 37, None, threads).unwrap();
+            let mut batch = BatchSim::new(EnvSpec::new(Domain::Goal, Variant::GymPort), 37, None, threads).unwrap();
             let mut all = vec![batch.reset(&(0..37).map(|i| Some(100 + i)).collect::<Vec<_>>()).unwrap()];
             let params = Array2::from_shape_fn((37, 2), |(i, j)| (i * 3 + j) as f64 % 7.0 - 2.0);
             for t in 0..40 {
@@ -486,6 +480,9 @@ mod tests {
             all
         };
         assert_eq!(run(1), run(3));
-        assert!(matches!(BatchSim::new(Domain::Goal, Variant::GymPort, 2, None, 0), Err(BatchError::NoThreads)));
+        assert!(matches!(
+            BatchSim::new(EnvSpec::new(Domain::Goal, Variant::GymPort), 2, None, 0),
+            Err(BatchError::NoThreads)
+        ));
     }
 }

@@ -1,24 +1,43 @@
-//! `pamdp._core.CoreEnv`: one simulator as Python sees it. The Gymnasium classes in
+//! `pamdp._core.CoreEnv`: one simulator of any domain as Python sees it, built from a checked
+//! [`EnvSpec`] ([`env_spec`]). The Gymnasium classes in
 //! `python/pamdp/envs.py` hold one and add the spaces and seeding; the actions they
 //! receive are read here ([`crate::actions`]).
 
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
-use pamdp_core::{BoxSpace, ParamAction};
-use pamdp_domains::{Domain, NoiseSource, Variant};
+use pamdp_core::{BoxSpace, ParamAction, ParamError};
+use pamdp_domains::hard_move::MAX_ACTUATORS;
+use pamdp_domains::{Domain, EnvSpec, NoiseSource, Variant};
 use pamdp_render::FrameRenderer;
 
 use crate::actions::read_action;
-use crate::errors::{env_error, render_error};
+use crate::errors::{env_error, render_error, value_error};
 use crate::simulator::Simulator;
 
 /// What `CoreEnv.step` returns: `(obs, reward, terminated, truncated, frames, executed)`.
 type StepTuple<'py> = (Bound<'py, PyArray1<f32>>, f64, bool, bool, u32, Bound<'py, PyArray1<f64>>);
 
-/// One Goal or Platform environment (no Gymnasium API: see `pamdp.envs`).
+/// The checked description of the environment named by `domain` (`"goal"`, `"platform"`,
+/// `"moving"`, `"sliding"`, `"hard-goal"`, `"catch-point"`, `"hard-move"`), `variant`
+/// (`"gym-port"`, `"original"`; the later domains have none and take the default, `"gym-port"`)
+/// and `n_actuators` (Hard Move only; `None`: the default, [`pamdp_domains::HARD_MOVE_ACTUATORS`]).
+/// Anything that does not fit is a `ValueError` naming it.
+pub fn env_spec(domain: &str, variant: &str, n_actuators: Option<i64>) -> PyResult<EnvSpec> {
+    let domain: Domain = domain.parse().map_err(value_error)?;
+    let variant: Variant = variant.parse().map_err(value_error)?;
+    let mut spec = EnvSpec::new(domain, variant);
+    if let Some(n) = n_actuators {
+        let fits = u32::try_from(n)
+            .map_err(|_| ParamError::new("n_actuators", format!("must be from 1 to {MAX_ACTUATORS}, not {n}")));
+        spec.n_actuators = Some(fits.map_err(value_error)?);
+    }
+    spec.validate().map_err(value_error)?;
+    Ok(spec)
+}
+
+/// One environment of any domain (no Gymnasium API: see `pamdp.envs`).
 #[pyclass(module = "pamdp._core")]
 pub struct CoreEnv {
     sim: Simulator,
@@ -28,16 +47,15 @@ pub struct CoreEnv {
 
 #[pymethods]
 impl CoreEnv {
-    /// A `domain` (`"goal"`, `"platform"`) environment in `variant` (`"gym-port"`,
-    /// `"original"`), its noise seeded by `seed`.
+    /// A `domain` environment in `variant` with `n_actuators` (Hard Move only; see
+    /// [`env_spec`]), its noise seeded by `seed`.
     #[new]
-    #[pyo3(signature = (domain, variant = "gym-port", seed = 0))]
-    fn new(domain: &str, variant: &str, seed: u64) -> PyResult<Self> {
-        let domain: Domain = domain.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
-        let variant: Variant = variant.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
+    #[pyo3(signature = (domain, variant = "gym-port", seed = 0, n_actuators = None))]
+    fn new(domain: &str, variant: &str, seed: u64, n_actuators: Option<i64>) -> PyResult<Self> {
+        let spec = env_spec(domain, variant, n_actuators)?;
         Ok(Self {
-            sim: Simulator::new(domain, variant, seed),
-            renderer: FrameRenderer::for_domain(domain),
+            sim: Simulator::new(spec, seed),
+            renderer: FrameRenderer::for_domain(spec.domain),
             action: ParamAction::default(),
         })
     }
@@ -48,10 +66,16 @@ impl CoreEnv {
         self.sim.spec().domain.as_str()
     }
 
-    /// The variant's name.
+    /// The variant's name (the later domains, which have none, report the default `gym-port`).
     #[getter]
     fn variant(&self) -> &'static str {
         self.sim.spec().variant.as_str()
+    }
+
+    /// Hard Move's number of actuators (`None` for the other domains).
+    #[getter]
+    fn n_actuators(&self) -> Option<u32> {
+        self.sim.spec().n_actuators
     }
 
     /// The discrete actions' names, in index order.

@@ -321,7 +321,8 @@ fn saved_spaces(view: &DeepView) -> SavedSpaces {
     let (state, params) = (view.state_scaler(), view.param_scaler());
     let offsets = params.offsets();
     SavedSpaces {
-        observation: (widen(state.low()), widen(state.high())),
+        // A view of a user's environment is always built from its bounds, so it scales the state.
+        observation: state.map_or_else(Default::default, |s| (widen(s.low()), widen(s.high()))),
         params: offsets
             .windows(2)
             .map(|w| (widen(&params.low()[w[0]..w[1]]), widen(&params.high()[w[0]..w[1]])))

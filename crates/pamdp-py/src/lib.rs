@@ -1,12 +1,13 @@
 //! # pamdp-py — the Rust core of the `pamdp` Python package
 //!
-//! Built by maturin into `pamdp._core`: [`core_env::CoreEnv`], a Goal or Platform environment
-//! with seeded, zero or recorded noise and RGB rendering; [`vector::CoreVecEnv`], N copies
-//! stepped in one call ([`batch`] holds its logic); [`actions`], the one reader of Python actions
-//! for both; [`agent::CoreAgent`], a training session of any learner, trained and queried from
+//! Built by maturin into `pamdp._core`: [`core_env::CoreEnv`], an environment of any domain
+//! (Goal, Platform and the later ones, `docs/hybrid-domains.md`) with seeded, zero or recorded
+//! noise and RGB rendering; [`vector::CoreVecEnv`], N copies stepped in one call ([`batch`]
+//! holds its logic); [`actions`], the one reader of Python actions for both; [`agent::CoreAgent`], a training session of any learner, trained and queried from
 //! Python, and [`agent::presets`], the built-in presets; [`env_agent::CoreEnvAgent`], a deep
 //! agent training on a user's own Gymnasium environment stepped through Python;
-//! [`experiment::run_experiment`], `pamdp run` from Python; and the exceptions of [`errors`].
+//! [`experiment::run_experiment`], `pamdp run` from Python; the exceptions of [`errors`]; and
+//! `HARD_MOVE_ACTUATORS`, Hard Move's default number of actuators.
 //! The Gymnasium environments and the stable-baselines3-style agents themselves are pure
 //! Python (`python/pamdp/envs.py`, `python/pamdp/agents.py`), because a `#[pyclass]` cannot
 //! subclass `gymnasium.Env`.
@@ -34,6 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<agent::CoreAgent>()?;
     m.add_class::<env_agent::CoreEnvAgent>()?;
     m.add_function(wrap_pyfunction!(agent::presets, m)?)?;
+    m.add("HARD_MOVE_ACTUATORS", pamdp_domains::HARD_MOVE_ACTUATORS)?;
     m.add("Error", py.get_type::<errors::Error>())?;
     m.add("ResetNeeded", py.get_type::<errors::ResetNeeded>())?;
     m.add("ReplayMismatch", py.get_type::<errors::ReplayMismatch>())?;

@@ -7,11 +7,11 @@ use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
-use pamdp_domains::{Domain, Variant};
 use pamdp_render::FrameRenderer;
 
 use crate::actions::read_batch;
 use crate::batch::{BatchError, BatchParams, BatchSim, BatchStep};
+use crate::core_env::env_spec;
 use crate::errors::{ResetNeeded, render_error};
 
 /// What `CoreVecEnv.step` returns: `(obs, rewards, terminated, truncated, frames, executed,
@@ -28,7 +28,7 @@ type VecStepTuple<'py> = (
     Vec<&'static str>,
 );
 
-/// N copies of one Goal or Platform environment (no Gymnasium API: see `pamdp.vector`).
+/// N copies of one environment of any domain (no Gymnasium API: see `pamdp.vector`).
 #[pyclass(module = "pamdp._core")]
 pub struct CoreVecEnv {
     batch: BatchSim,
@@ -37,19 +37,22 @@ pub struct CoreVecEnv {
 
 #[pymethods]
 impl CoreVecEnv {
-    /// `num_envs` copies of `domain` in `variant`, each truncated after `max_episode_steps`
-    /// decisions (`None`: only the simulator's own limit), stepped on `num_threads` threads.
+    /// `num_envs` copies of `domain` in `variant` with `n_actuators` (Hard Move only; see
+    /// [`env_spec`]), each truncated after `max_episode_steps` decisions (`None`: only the
+    /// simulator's own limit), stepped on `num_threads` threads.
     #[new]
-    #[pyo3(signature = (domain, variant = "gym-port", num_envs = 1, max_episode_steps = None, num_threads = 1))]
+    #[pyo3(signature = (
+        domain, variant = "gym-port", num_envs = 1, max_episode_steps = None, num_threads = 1, n_actuators = None
+    ))]
     fn new(
         domain: &str,
         variant: &str,
         num_envs: usize,
         max_episode_steps: Option<u32>,
         num_threads: usize,
+        n_actuators: Option<i64>,
     ) -> PyResult<Self> {
-        let domain: Domain = domain.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
-        let variant: Variant = variant.parse().map_err(|e| PyValueError::new_err(format!("{e}")))?;
+        let spec = env_spec(domain, variant, n_actuators)?;
         if num_envs == 0 {
             return Err(PyValueError::new_err("num_envs must be at least 1"));
         }
@@ -57,8 +60,8 @@ impl CoreVecEnv {
             return Err(PyValueError::new_err("max_episode_steps must be at least 1 (or None)"));
         }
         Ok(Self {
-            batch: BatchSim::new(domain, variant, num_envs, max_episode_steps, num_threads).map_err(batch_error)?,
-            renderer: FrameRenderer::for_domain(domain),
+            batch: BatchSim::new(spec, num_envs, max_episode_steps, num_threads).map_err(batch_error)?,
+            renderer: FrameRenderer::for_domain(spec.domain),
         })
     }
 

@@ -12,6 +12,7 @@ from conftest import make
 
 import pamdp
 from pamdp import _core
+from pamdp.envs import PAPER_DOMAINS
 
 COLUMNS = {"episode", "phase", "return", "success", "decisions", "frames"}
 
@@ -60,9 +61,10 @@ def test_an_environment_made_from_an_id_selects_like_the_id(env_id):
 
 
 def test_every_registered_id_gets_an_agent_for_that_environment(env_id):
-    agent = pamdp.QPAMDP(env_id)
-    assert agent.env_id == env_id
     env = make(env_id).unwrapped
+    # The linear learners' presets are the paper's domains'; every domain has deep ones.
+    agent = (pamdp.QPAMDP if env.core.domain in PAPER_DOMAINS else pamdp.PDQN)(env_id)
+    assert agent.env_id == env_id
     assert (agent.core.domain, agent.core.variant) == (env.core.domain, env.core.variant)
     obs, _ = env.reset(seed=0)
     assert agent.core.observation_dim == obs.shape[0]
@@ -419,6 +421,7 @@ def test_render_episode_writes_the_pictures_of_a_trained_agents_episode(tmp_path
 
 
 PRESETS = pamdp.presets()
+PAPER_ENV_IDS = [env_id for env_id, (domain, _) in pamdp.ENV_VARIANTS.items() if domain in PAPER_DOMAINS]
 
 
 def agent_of(preset, seed=7):
@@ -441,8 +444,25 @@ P-DQN family) or 128 (Goal, PA-DDPG) decisions takes up to about 280 and 100 epi
 play (checked below). Deep agents cost ~0.5-2 ms per decision, so their second call is short."""
 
 
+LATER_TWO_CALLS = (
+    "catch-point-pdqn",
+    "catch-point-mpdqn",
+    "catch-point-spdqn",
+    "catch-point-paddpg",
+    "hard-move6-pdqn",
+)
+"""The later domains' presets :func:`test_learning_in_two_calls_equals_learning_in_one` covers: the
+four algorithms on the domain with the shortest episodes, and Hard Move beyond its default
+actuators. The others differ from them only in the environment, and train at ~5-10 ms a decision
+(HyAR's 256 × 256 networks), too slowly to run here several hundred episodes each."""
+
+TWO_CALL_PRESETS = [p for p in PRESETS if p["env_id"] in PAPER_ENV_IDS or p["name"] in LATER_TWO_CALLS]
+
+
 def budgets(preset):
     """The first and second call's budgets of :func:`test_learning_in_two_calls_equals_learning_in_one`."""
+    if preset["name"] in LATER_TWO_CALLS:
+        return 10, 5  # 10 episodes of at most 25 or 30 steps pass HyAR's warm-up of 128 decisions
     if preset["family"] == "deep":
         return DEEP_FIRST_CALL[preset["algorithm"]], 20
     # past the first update, in the middle of a phase (the gym-port presets finish an eNAC batch
@@ -457,7 +477,7 @@ def assert_past_the_first_update(agent):
     assert agent.history["decisions"].sum() > warm_up + 50, "the first call reaches the first update"
 
 
-@pytest.mark.parametrize("preset", PRESETS, ids=[p["name"] for p in PRESETS])
+@pytest.mark.parametrize("preset", TWO_CALL_PRESETS, ids=[p["name"] for p in TWO_CALL_PRESETS])
 def test_learning_in_two_calls_equals_learning_in_one(preset, tmp_path):
     first, more = budgets(preset)
     whole = agent_of(preset).learn(first + more)

@@ -20,13 +20,18 @@ def test_check_env_passes(env_id, action_format):
         check_env(env.unwrapped)
 
 
-def test_the_four_ids_are_registered_with_their_time_limits():
+def test_the_nine_ids_are_registered_with_their_time_limits():
     limits = {env_id: gym.spec(env_id).max_episode_steps for env_id in pamdp.ENV_IDS}
     assert limits == {
         "pamdp/Goal-v0": 100,
         "pamdp/Platform-v0": 200,
         "pamdp/Goal-orig-v0": 100,
         "pamdp/Platform-orig-v0": 200,
+        "pamdp/Moving-v0": 201,
+        "pamdp/Sliding-v0": 201,
+        "pamdp/HardGoal-v0": 100,
+        "pamdp/CatchPoint-v0": 25,
+        "pamdp/HardMove-v0": 30,
     }
 
 

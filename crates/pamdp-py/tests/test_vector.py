@@ -11,7 +11,8 @@ import pamdp
 from pamdp.envs import ACTION_FORMATS
 
 STEPS = 400
-"""Steps per comparison: several episodes per copy, so autoresets are covered."""
+"""Steps per comparison: several episodes per copy, so autoresets are covered (at least three
+episode limits' worth, for Moving's and Sliding's long episodes)."""
 
 
 def _single_envs(env_id, n, seed, **kwargs):
@@ -51,7 +52,7 @@ def test_make_vec_equals_n_single_envs_with_the_same_seeds(env_id, action_format
     vec.action_space.seed(3)
     ended = [False] * n
     episodes = 0
-    for _ in range(STEPS):
+    for _ in range(max(STEPS, 3 * gym.spec(env_id).max_episode_steps)):
         actions = vec.action_space.sample()
         if action_format == "tuple":
             indices, params = actions

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use pamdp_core::{EnvError, EnvMismatch, ObservationError};
 use pamdp_domains::Domain;
+use pamdp_domains::replay::HybridReplayError;
 
 use crate::paint::PaintError;
 
@@ -76,6 +77,10 @@ pub enum RenderError {
         /// Why.
         cause: ObservationError,
     },
+    /// A recorded episode of the later domains cannot be replayed (its environment id, its
+    /// hand-made start, a step's parameters, or its length).
+    #[error(transparent)]
+    Hybrid(#[from] HybridReplayError),
     /// The trajectory holds no frame.
     #[error("the trajectory is empty")]
     Empty,

@@ -1,16 +1,18 @@
-//! [`FrameRenderer`]: one frame of either domain as a packed RGB byte buffer (Gymnasium's
+//! [`FrameRenderer`]: one frame of any domain as a packed RGB byte buffer (Gymnasium's
 //! `render_mode="rgb_array"`), drawn by the same code as the GIF and the stills.
 
-use plotters::prelude::{BitMapBackend, IntoDrawingArea};
+use plotters::prelude::{BitMapBackend, DrawingBackend, IntoDrawingArea};
 
 use pamdp_domains::Domain;
 
 use crate::error::RenderError;
+use crate::field::{self, FieldPositions};
 use crate::goal::{self, GoalPositions};
-use crate::paint::{PaintError, Painter};
+use crate::paint::{PaintError, PaintResult, Painter};
+use crate::particle::{self, ParticlePositions};
 use crate::platform::{self, PlatformPositions};
 use crate::trajectory::state_dim;
-use crate::view::{CAPTION_HEIGHT, View, default_size};
+use crate::view::{CAPTION_HEIGHT, Scene, View, default_size};
 use pamdp_font::ensure_font_registered;
 
 /// The smallest width and scene height (above the caption strip) a frame may have.
@@ -18,13 +20,16 @@ const MIN_SIDE: u32 = 32;
 /// The largest side a frame may have (GIF sizes are 16-bit).
 const MAX_SIDE: u32 = 8192;
 
-/// Draws frames into a reused RGB buffer; each domain's static scene is drawn once and copied.
+/// Draws frames into a reused RGB buffer; each scene's static background is drawn once and
+/// copied (drawing another scene's frame replaces it). Drawing a frame allocates a few small
+/// blocks, the same at every size: plotters' drawing area and the two ends of each line
+/// (`tests/frame_allocations.rs`).
 #[derive(Debug, Clone)]
 pub struct FrameRenderer {
     width: u32,
     height: u32,
     buffer: Vec<u8>,
-    background: Option<(Domain, Vec<u8>)>,
+    background: Option<(Scene, Vec<u8>)>,
 }
 
 impl FrameRenderer {
@@ -51,9 +56,11 @@ impl FrameRenderer {
         View::for_domain(domain, self.width, self.height)
     }
 
-    /// The frame of the raw `state` of `domain` as packed RGB bytes, row by row from the top
-    /// left (`3 × width × height` bytes; the buffer is reused by the next call). The caption
-    /// strip at the bottom is left empty.
+    /// The frame of the raw `state` of `domain` (its environment's `state()`, [`state_dim`]
+    /// values; Hard Move's for any number of actuators) as packed RGB bytes, row by row from the
+    /// top left (`3 × width × height` bytes; the buffer is reused by the next call). The
+    /// caption strip at the bottom is left empty. A state of another length is
+    /// [`RenderError::StateLength`].
     pub fn rgb_array(&mut self, domain: Domain, state: &[f64]) -> Result<&[u8], RenderError> {
         self.draw(domain, state, None)
     }
@@ -77,10 +84,7 @@ impl FrameRenderer {
         let view = self.view(domain);
         let area = BitMapBackend::with_buffer(&mut self.buffer, (self.width, self.height)).into_drawing_area();
         let painter = Painter::new(&area, view);
-        let drawn = match domain {
-            Domain::Goal => goal::draw_entities(&painter, &GoalPositions::from_raw(state)),
-            Domain::Platform => platform::draw_entities(&painter, &PlatformPositions::from_raw(state)),
-        };
+        let drawn = draw_entities(&painter, domain, state);
         let captioned = drawn.and_then(|()| caption.map_or(Ok(()), |text| painter.caption(text)));
         captioned
             .and_then(|()| area.present().map_err(PaintError::new))
@@ -91,8 +95,9 @@ impl FrameRenderer {
 
     /// Puts `domain`'s static scene into the buffer, drawing it first if it is not cached.
     fn copy_background(&mut self, domain: Domain) -> Result<(), RenderError> {
-        if self.background.as_ref().is_none_or(|(cached, _)| *cached != domain) {
-            self.background = Some((domain, self.draw_background(domain)?));
+        let scene = Scene::of(domain);
+        if self.background.as_ref().is_none_or(|(cached, _)| *cached != scene) {
+            self.background = Some((scene, self.draw_background(domain)?));
         }
         if let Some((_, background)) = &self.background {
             self.buffer.copy_from_slice(background);
@@ -105,9 +110,11 @@ impl FrameRenderer {
         let mut buffer = vec![0; self.buffer.len()];
         let area = BitMapBackend::with_buffer(&mut buffer, (self.width, self.height)).into_drawing_area();
         let painter = Painter::new(&area, self.view(domain));
-        let drawn = match domain {
-            Domain::Goal => goal::draw_pitch(&painter),
-            Domain::Platform => platform::draw_level(&painter),
+        let drawn = match Scene::of(domain) {
+            Scene::Pitch => goal::draw_pitch(&painter),
+            Scene::Level => platform::draw_level(&painter),
+            Scene::Field => field::draw_field(&painter),
+            Scene::ParticleWorld => particle::draw_plane(&painter),
         };
         drawn
             .and_then(|()| painter.caption(""))
@@ -115,6 +122,16 @@ impl FrameRenderer {
             .map_err(|e| RenderError::draw("the background", e))?;
         drop(area);
         Ok(buffer)
+    }
+}
+
+/// The moving entities of the raw `state` of `domain` (of its length).
+fn draw_entities<DB: DrawingBackend>(painter: &Painter<'_, DB>, domain: Domain, state: &[f64]) -> PaintResult {
+    match Scene::of(domain) {
+        Scene::Pitch => goal::draw_entities(painter, &GoalPositions::from_raw(state)),
+        Scene::Level => platform::draw_entities(painter, &PlatformPositions::from_raw(state)),
+        Scene::Field => field::draw_entities(painter, &FieldPositions::from_raw(state, field::kinematics_of(domain))),
+        Scene::ParticleWorld => particle::draw_entities(painter, &ParticlePositions::from_raw(state)),
     }
 }
 

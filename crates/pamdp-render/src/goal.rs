@@ -1,16 +1,21 @@
-//! Drawing Robot Soccer Goal: the attacking half pitch with its lines, goal mouth and net; the
-//! striker (blue), keeper (red) and ball (white); and a whole episode's paths and decisions.
+//! Drawing Robot Soccer Goal and Hard Goal (Goal behind HyAR's eleven actions,
+//! `docs/hybrid-domains.md` §2): the attacking half pitch with its lines, goal mouth and net; the
+//! striker (blue), keeper (red) and ball (white); and a whole episode's paths and decisions, Hard
+//! Goal's mapped to the Goal actions they execute.
 
 use std::f64::consts::FRAC_PI_2;
 
 use plotters::prelude::DrawingBackend;
 use plotters::style::Color;
 
+use pamdp_core::{ParamAction, ZeroNoise};
+use pamdp_domains::Domain;
 use pamdp_domains::goal::constants::{
     BALL, CATCHABLE, GOAL_AREA_HALF_WIDTH, GOAL_AREA_X, GOAL_HALF_WIDTH, GOAL_LINE_X, HALF_PITCH_WIDTH, NET_BACK_X,
     PLAYER, SHOT_TARGET_X,
 };
-use pamdp_domains::goal::{KICK_TO, KickTarget};
+use pamdp_domains::goal::{KICK_TO, KickTarget, SHOOT_GOAL_RIGHT};
+use pamdp_domains::hard_goal::{self, HardGoalEnv};
 
 use crate::paint::{
     BALL_WHITE, GRASS, INK, LINE_WHITE, MARKER_YELLOW, NET_MESH, NET_SHADE, OPPONENT_RED, PLAYER_BLUE, PaintResult,
@@ -97,11 +102,8 @@ pub fn draw_entities<DB: DrawingBackend>(p: &Painter<'_, DB>, state: &GoalPositi
     p.disc(state.player, PLAYER.size, 3, PLAYER_BLUE)?;
     let (x, y) = state.player;
     let (c, s) = (state.orientation.cos(), state.orientation.sin());
-    let nose = [
-        (x + 0.55 * PLAYER.size * c, y + 0.55 * PLAYER.size * s),
-        (x + 1.5 * PLAYER.size * c, y + 1.5 * PLAYER.size * s),
-    ];
-    p.path(nose, LINE_WHITE.stroke_width(2))?;
+    let nose_from = (x + 0.55 * PLAYER.size * c, y + 0.55 * PLAYER.size * s);
+    p.line(nose_from, (x + 1.5 * PLAYER.size * c, y + 1.5 * PLAYER.size * s), LINE_WHITE.stroke_width(2))?;
     p.circle(state.ball, BALL.size * 1.25, 3, INK.filled())?;
     p.disc(state.ball, BALL.size, 2, BALL_WHITE)
 }
@@ -117,24 +119,50 @@ pub fn draw_still<DB: DrawingBackend>(p: &Painter<'_, DB>, t: &Trajectory) -> Pa
         p.disc(s.ball, 0.12, 1, BALL_WHITE)?;
     }
     for (i, d) in t.decisions.iter().enumerate() {
-        draw_decision(p, t.kick_target, i, d)?;
+        draw_decision(p, t.spec.kick_target, i, goal_action(t.domain(), d.action), d)?;
     }
     if let Some(last) = states.last() {
         draw_entities(p, last)?;
     }
-    p.caption(&still_caption(t))
+    p.caption(&t.summary())
 }
 
-/// One decision's marker, at the ball where it was taken, and where it aimed the ball.
-fn draw_decision<DB: DrawingBackend>(p: &Painter<'_, DB>, rule: KickTarget, i: usize, d: &Decision) -> PaintResult {
-    if d.state_before.len() < 14 || d.params.is_empty() {
+/// The Goal action (kick-to, shoot-goal-left or shoot-goal-right) that action `a` of `domain`
+/// executes: Goal's own; Hard Goal's through its mapping (`HardGoalEnv::goal_action`: 0
+/// kick-to, 1–5 shoot-left, 6–10 shoot-right); `None` for an index the domain does not have.
+pub fn goal_action(domain: Domain, a: usize) -> Option<usize> {
+    match domain {
+        Domain::Goal => (a <= SHOOT_GOAL_RIGHT).then_some(a),
+        Domain::HardGoal if a < hard_goal::NUM_ACTIONS => {
+            // Hard Goal's action 0 (kick-to) reads two parameters, its shots one; their values do
+            // not change the action they become.
+            let arity = if a == 0 { 2 } else { 1 };
+            let mut executed = ParamAction::default();
+            HardGoalEnv::<ZeroNoise>::goal_action(&ParamAction::new(a, vec![0.0; arity]), &mut executed);
+            Some(executed.index)
+        }
+        _ => None,
+    }
+}
+
+/// One decision's marker, at the ball where it was taken, and where its Goal action
+/// `goal_action` aimed the ball.
+fn draw_decision<DB: DrawingBackend>(
+    p: &Painter<'_, DB>,
+    rule: KickTarget,
+    i: usize,
+    goal_action: Option<usize>,
+    d: &Decision,
+) -> PaintResult {
+    let Some(action) = goal_action else { return Ok(()) };
+    let Some(target) = aim(rule, action, &d.params) else { return Ok(()) };
+    if d.state_before.len() < 14 {
         return Ok(());
     }
     let from = GoalPositions::from_raw(&d.state_before).ball;
-    let target = aim(rule, d);
     let guide = MARKER_YELLOW.mix(0.9).stroke_width(1);
     p.path([from, target], guide)?;
-    if d.action == KICK_TO {
+    if action == KICK_TO {
         p.cross(target, 5, MARKER_YELLOW.stroke_width(2))?;
     } else {
         p.disc(target, 0.3, 3, MARKER_YELLOW)?;
@@ -145,38 +173,40 @@ fn draw_decision<DB: DrawingBackend>(p: &Painter<'_, DB>, rule: KickTarget, i: u
     p.label(&number, from, (8, -22), 15.0, MARKER_YELLOW)
 }
 
-/// Where a decision aimed the ball: the kick-to target (`(x, x)` under the reference's rule)
-/// or the shot's point on the goal line.
-pub fn aim(rule: KickTarget, d: &Decision) -> (f64, f64) {
-    match (d.action, rule) {
-        (KICK_TO, KickTarget::Diagonal) => (d.params[0], d.params[0]),
-        (KICK_TO, KickTarget::Point) => (d.params[0], d.params.get(1).copied().unwrap_or(0.0)),
-        _ => (SHOT_TARGET_X, d.params[0]),
-    }
-}
-
-/// The still's caption: the outcome and return, and how long the episode was.
-fn still_caption(t: &Trajectory) -> String {
-    format!(
-        "Goal ({}): {} · return {:.2} · {} decisions, {} frames",
-        t.variant,
-        t.outcome.as_deref().unwrap_or("unfinished"),
-        t.total_return(),
-        t.decisions.len(),
-        t.frame_count()
-    )
+/// Where Goal action `goal_action` with its executed `params` aimed the ball: the kick-to
+/// target (`(x, x)` under the reference's rule) or the shot's point on the goal line; `None`
+/// without parameters.
+pub fn aim(rule: KickTarget, goal_action: usize, params: &[f64]) -> Option<(f64, f64)> {
+    let first = *params.first()?;
+    Some(match (goal_action, rule) {
+        (KICK_TO, KickTarget::Diagonal) => (first, first),
+        (KICK_TO, KickTarget::Point) => (first, params.get(1).copied().unwrap_or(0.0)),
+        _ => (SHOT_TARGET_X, first),
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    use pamdp_domains::goal::SHOOT_GOAL_LEFT;
+
     #[test]
     fn the_reference_rule_aims_kicks_at_the_diagonal_and_shots_at_the_goal_line() {
-        let kick = Decision { action: KICK_TO, params: vec![8.0, -3.0], reward: 0.0, frames: 1, state_before: vec![] };
-        assert_eq!(aim(KickTarget::Diagonal, &kick), (8.0, 8.0));
-        assert_eq!(aim(KickTarget::Point, &kick), (8.0, -3.0));
-        let shot = Decision { action: 1, params: vec![2.0], ..kick };
-        assert_eq!(aim(KickTarget::Diagonal, &shot), (SHOT_TARGET_X, 2.0));
+        assert_eq!(aim(KickTarget::Diagonal, KICK_TO, &[8.0, -3.0]), Some((8.0, 8.0)));
+        assert_eq!(aim(KickTarget::Point, KICK_TO, &[8.0, -3.0]), Some((8.0, -3.0)));
+        assert_eq!(aim(KickTarget::Diagonal, SHOOT_GOAL_LEFT, &[2.0]), Some((SHOT_TARGET_X, 2.0)));
+        assert_eq!(aim(KickTarget::Diagonal, SHOOT_GOAL_LEFT, &[]), None);
+    }
+
+    #[test]
+    fn hard_goal_actions_map_to_kick_to_and_both_shots() {
+        assert_eq!(goal_action(Domain::HardGoal, 0), Some(KICK_TO));
+        assert!((1..=5).all(|a| goal_action(Domain::HardGoal, a) == Some(SHOOT_GOAL_LEFT)));
+        assert!((6..=10).all(|a| goal_action(Domain::HardGoal, a) == Some(SHOOT_GOAL_RIGHT)));
+        assert_eq!(goal_action(Domain::HardGoal, 11), None);
+        assert_eq!(goal_action(Domain::Goal, 2), Some(SHOOT_GOAL_RIGHT));
+        assert_eq!(goal_action(Domain::Goal, 3), None);
+        assert_eq!(goal_action(Domain::Platform, 0), None);
     }
 }

@@ -3,7 +3,7 @@
 //! coloured by action.
 
 use plotters::prelude::DrawingBackend;
-use plotters::style::Color;
+use plotters::style::{Color, RGBColor};
 
 use pamdp_domains::platform::constants::{ENEMY_SIZE, PLAYER_SIZE};
 use pamdp_domains::platform::{PLATFORMS, RIGHT_BOUND};
@@ -88,12 +88,9 @@ pub fn draw_entities<DB: DrawingBackend>(p: &Painter<'_, DB>, state: &PlatformPo
 pub fn draw_still<DB: DrawingBackend>(p: &Painter<'_, DB>, t: &Trajectory) -> PaintResult {
     draw_level(p)?;
     let states: Vec<PlatformPositions> = t.frame_states().map(PlatformPositions::from_raw).collect();
-    let mut start = 0;
-    for d in &t.decisions {
-        let end = (start + d.frames as usize).min(states.len().saturating_sub(1));
+    for (d, span) in t.decision_spans() {
         let colour = ACTION_COLOURS.get(d.action).copied().unwrap_or(INK);
-        p.path(states[start..=end].iter().map(PlatformPositions::player_centre), colour.stroke_width(3))?;
-        start = end;
+        p.path(states[span].iter().map(PlatformPositions::player_centre), colour.stroke_width(3))?;
     }
     for (i, d) in t.decisions.iter().enumerate() {
         if d.state_before.len() < 8 {
@@ -117,18 +114,6 @@ pub fn draw_still<DB: DrawingBackend>(p: &Painter<'_, DB>, t: &Trajectory) -> Pa
 
 /// The still's caption: the outcome and return, and the colour key of the actions.
 fn draw_still_caption<DB: DrawingBackend>(p: &Painter<'_, DB>, t: &Trajectory) -> PaintResult {
-    let text = format!(
-        "Platform ({}): {} · return {:.3} · {} decisions, {} frames",
-        t.variant,
-        t.outcome.as_deref().unwrap_or("unfinished"),
-        t.total_return(),
-        t.decisions.len(),
-        t.frame_count()
-    );
-    p.caption(&text)?;
-    let mut x = crate::paint::to_i32(p.view.width).saturating_sub(200);
-    for (a, colour) in ACTION_COLOURS.iter().enumerate() {
-        x = p.caption_key(x, t.action_name(a), *colour)?;
-    }
-    Ok(())
+    let key: Vec<(&str, RGBColor)> = ACTION_COLOURS.iter().enumerate().map(|(a, &c)| (t.action_name(a), c)).collect();
+    p.caption_with_key(&t.summary(), &key)
 }

@@ -6,18 +6,17 @@ use std::time::{Duration, Instant};
 use anyhow::{Result, ensure};
 use pamdp_core::seed::derive_seed;
 use pamdp_core::{ParamAction, UniformPolicy, rollout};
-use pamdp_domains::{Domain, EnvSpec, Variant};
+use pamdp_domains::EnvSpec;
 use serde::Serialize;
+
+use super::env_args::EnvArgs;
 
 /// Options of `pamdp bench-env`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The domain: goal or platform.
-    #[arg(long)]
-    domain: Domain,
-    /// The variant: gym-port or original.
-    #[arg(long, default_value_t = Variant::GymPort)]
-    variant: Variant,
+    /// The environment.
+    #[command(flatten)]
+    env: EnvArgs,
     /// How long to run, in seconds.
     #[arg(long, default_value_t = 5.0)]
     seconds: f64,
@@ -28,8 +27,8 @@ pub struct Args {
 
 #[derive(Debug, Serialize)]
 struct Report {
-    domain: Domain,
-    variant: Variant,
+    #[serde(flatten)]
+    env: EnvSpec,
     seed: u64,
     seconds: f64,
     episodes: u64,
@@ -48,7 +47,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         args.seconds
     );
     let budget = Duration::from_secs_f64(args.seconds);
-    let mut env = EnvSpec::new(args.domain, args.variant).live(derive_seed(args.seed, "env", 0));
+    let spec = args.env.spec()?;
+    let mut env = spec.live(derive_seed(args.seed, "env", 0));
     let mut policy = UniformPolicy::new(env.action_space().clone(), derive_seed(args.seed, "policy", 0));
     let mut action = ParamAction::default();
     let (mut episodes, mut decisions, mut frames) = (0_u64, 0_u64, 0_u64);
@@ -61,8 +61,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let seconds = start.elapsed().as_secs_f64();
     let report = Report {
-        domain: args.domain,
-        variant: args.variant,
+        env: spec,
         seed: args.seed,
         seconds,
         episodes,

@@ -3,6 +3,7 @@
 pub mod bench_env;
 pub mod check_config;
 pub mod demo;
+pub mod env_args;
 pub mod merge;
 pub mod plot;
 pub mod presets;

@@ -1,13 +1,14 @@
 //! `pamdp render`: one episode drawn to files (PNG and SVG still, animated GIF, per-frame CSV).
 
-use std::fs;
-use std::path::PathBuf;
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result, bail};
 use pamdp_agents::{AgentPreset, Session};
-use pamdp_domains::replay::parse_episode;
-use pamdp_render::{RenderOptions, Trajectory, check_size, from_golden, record_policy, render_episode};
+use pamdp_domains::replay::{HybridEpisode, parse_episode};
+use pamdp_render::{RenderOptions, Trajectory, check_size, from_golden, from_hybrid, record_policy, render_episode};
+use serde_json::Value;
 
 /// Options of `pamdp render`.
 #[derive(Debug, clap::Args)]
@@ -19,7 +20,8 @@ pub struct Args {
     /// Draw an episode of this built-in preset's initial policy (see `pamdp presets`).
     #[arg(long, value_name = "NAME")]
     preset: Option<String>,
-    /// Draw an episode of this golden-trajectory (or `pamdp replay` output) JSON Lines file.
+    /// Draw an episode of this recorded-episode JSON Lines file (`.gz` read compressed): the
+    /// paper's domains' golden format or `pamdp replay` output, or the later domains' recordings.
     #[arg(long, value_name = "FILE.jsonl")]
     replay: Option<PathBuf>,
     /// Which episode of --replay, counting from 0.
@@ -91,7 +93,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let files = render_episode(&trajectory, &args.out, &options)?;
     println!(
         "{} episode: {} decisions, {} frames, outcome {}, return {}",
-        trajectory.domain,
+        trajectory.domain(),
         trajectory.decisions.len(),
         trajectory.frame_count(),
         trajectory.outcome.as_deref().unwrap_or("none"),
@@ -121,17 +123,33 @@ fn record_session(mut session: Session, seed: u64, sampled: bool) -> Result<Traj
     Ok(record_policy(session.policy(), spec, seed, sampled)?)
 }
 
-fn record_replay(file: &PathBuf, episode: usize) -> Result<Trajectory> {
+fn record_replay(file: &Path, episode: usize) -> Result<Trajectory> {
     let name = file.display();
-    let text = fs::read_to_string(file).with_context(|| format!("cannot read {name}"))?;
-    let (line, json) = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .nth(episode)
-        .ok_or_else(|| anyhow!("{name} has no episode {episode} (episodes count from 0)"))?;
-    let golden = parse_episode(json, line + 1).with_context(|| format!("{name}"))?;
-    from_golden(&golden).with_context(|| format!("{name}, episode {episode}"))
+    let mut skipped = 0;
+    let mut lines = super::replay::open(file)?.lines().enumerate();
+    let (line, json) = loop {
+        match lines.next() {
+            None => bail!("{name} has no episode {episode} (episodes count from 0)"),
+            Some((i, text)) => {
+                let text = text.with_context(|| format!("cannot read {name}"))?;
+                if !text.trim().is_empty() {
+                    if skipped == episode {
+                        break (i + 1, text);
+                    }
+                    skipped += 1;
+                }
+            }
+        }
+    };
+    let later = serde_json::from_str::<Value>(&json).ok().filter(|v| v.get("env").is_some());
+    let trajectory = if let Some(value) = later {
+        let recorded: HybridEpisode = serde_json::from_value(value)
+            .with_context(|| format!("{name}: line {line} is not a recorded episode of the later domains"))?;
+        from_hybrid(&recorded)
+    } else {
+        from_golden(&parse_episode(&json, line).with_context(|| format!("{name}"))?)
+    };
+    trajectory.with_context(|| format!("{name}, episode {episode}"))
 }
 
 /// Parses `WxH`, e.g. `480x320`.

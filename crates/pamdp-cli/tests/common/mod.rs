@@ -18,14 +18,24 @@ pub fn listed_presets() -> Vec<String> {
         .collect()
 }
 
-/// The short budget the per-preset tests give a deep preset (whose default, 20 000 episodes of
-/// network updates, is too long for a test): past the warm-up of its replay memory (Platform:
-/// 500 steps, Goal: 128), so every run takes hundreds of updates. `None` for the linear presets,
-/// which the tests run on their own budgets.
+/// The short budget the per-preset tests give a deep preset (whose default, thousands of
+/// episodes of network updates, is too long for a test): past the warm-up of its replay memory
+/// (Platform: 500 steps, the others 128), so every run takes updates: hundreds on Goal and
+/// Platform; on the later domains, whose 256 × 256 networks cost milliseconds an update, a few
+/// dozen — a few episodes where they are long (Moving and Sliding about 140 random decisions,
+/// Catch Point and Hard Move up to 25 and 30), 200 on Hard Goal (a random policy shoots at once).
+/// `None` for the linear presets, which the tests run on their own budgets.
 pub fn deep_budget(preset: &str) -> Option<u64> {
-    let algorithm = preset.split_once('-').map_or("", |(_, rest)| rest);
-    let deep = ["pdqn", "mpdqn", "spdqn", "paddpg", "paddpg-fixed"].contains(&algorithm);
-    deep.then(|| if preset.starts_with("platform") { 300 } else { 120 })
+    let stem =
+        ["-pdqn", "-mpdqn", "-spdqn", "-paddpg", "-paddpg-fixed"].iter().find_map(|kind| preset.strip_suffix(kind))?;
+    match stem {
+        "platform" => Some(300),
+        "goal" => Some(120),
+        "moving" | "sliding" => Some(2),
+        "hard-goal" => Some(200),
+        "catch-point" | "hard-move4" | "hard-move6" | "hard-move8" | "hard-move10" => Some(8),
+        _ => None, // e.g. goal-qpamdp-mpdqn, Q-PAMDP as the MP-DQN repository runs it
+    }
 }
 
 /// One test per built-in preset, each calling `$check(name)`, and a test that every preset
@@ -55,6 +65,32 @@ macro_rules! for_every_preset {
             platform_spdqn => "platform-spdqn",
             platform_paddpg => "platform-paddpg",
             platform_paddpg_fixed => "platform-paddpg-fixed",
+            moving_pdqn => "moving-pdqn",
+            moving_mpdqn => "moving-mpdqn",
+            moving_spdqn => "moving-spdqn",
+            moving_paddpg => "moving-paddpg",
+            sliding_pdqn => "sliding-pdqn",
+            sliding_mpdqn => "sliding-mpdqn",
+            sliding_spdqn => "sliding-spdqn",
+            sliding_paddpg => "sliding-paddpg",
+            hard_goal_pdqn => "hard-goal-pdqn",
+            hard_goal_mpdqn => "hard-goal-mpdqn",
+            hard_goal_spdqn => "hard-goal-spdqn",
+            hard_goal_paddpg => "hard-goal-paddpg",
+            catch_point_pdqn => "catch-point-pdqn",
+            catch_point_mpdqn => "catch-point-mpdqn",
+            catch_point_spdqn => "catch-point-spdqn",
+            catch_point_paddpg => "catch-point-paddpg",
+            hard_move4_pdqn => "hard-move4-pdqn",
+            hard_move4_mpdqn => "hard-move4-mpdqn",
+            hard_move4_spdqn => "hard-move4-spdqn",
+            hard_move4_paddpg => "hard-move4-paddpg",
+            hard_move6_pdqn => "hard-move6-pdqn",
+            hard_move6_paddpg => "hard-move6-paddpg",
+            hard_move8_pdqn => "hard-move8-pdqn",
+            hard_move8_paddpg => "hard-move8-paddpg",
+            hard_move10_pdqn => "hard-move10-pdqn",
+            hard_move10_paddpg => "hard-move10-paddpg",
         );
     };
     (@tests $check:ident; $($test:ident => $preset:literal),+ $(,)?) => {

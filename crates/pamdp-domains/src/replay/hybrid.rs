@@ -133,7 +133,12 @@ pub fn spec_of(env: &str) -> Result<EnvSpec, HybridReplayError> {
 /// gym-hybrid `params[k]` from a list of two, else `params[0]` (BREAK none); Hard Goal
 /// `params[0..2]` for kick-to and `params[k + 1]` for shot k; Catch Point `params[0]`; Hard Move
 /// `params[k]` from the full vector (or the one value of a one-element list).
-fn action_of(domain: Domain, step: usize, k: usize, params: &[f64]) -> Result<ParamAction, HybridReplayError> {
+pub fn recorded_action(
+    domain: Domain,
+    step: usize,
+    k: usize,
+    params: &[f64],
+) -> Result<ParamAction, HybridReplayError> {
     let read = |index: usize| {
         params.get(index).copied().ok_or(HybridReplayError::MissingParam { step, action: k, index, len: params.len() })
     };
@@ -150,8 +155,11 @@ fn action_of(domain: Domain, step: usize, k: usize, params: &[f64]) -> Result<Pa
     })
 }
 
-/// The raw start of a hand-made episode from its recorded `initial_state`, and Goal's time.
-fn crafted_start(domain: Domain, initial: &Value) -> Result<(Vec<f64>, u32), HybridReplayError> {
+/// The raw start of a hand-made episode from its recorded `initial_state`, and Goal's time:
+/// gym-hybrid `{agent: {x, y, speed, theta, phi}, target: {x, y}, current_step}` (`phi` null in
+/// Moving), Hard Goal `{state, time}`, the particle world `{agent_pos, agent_vel, landmark_pos}`
+/// and Catch Point's `valid_time`.
+pub fn recorded_start(domain: Domain, initial: &Value) -> Result<(Vec<f64>, u32), HybridReplayError> {
     let bad = |what: &str| HybridReplayError::InitialState(format!("{what} is missing or not a number"));
     let number = |v: &Value, what: &str| v.as_f64().ok_or_else(|| bad(what));
     let numbers = |v: &Value, what: &str| -> Result<Vec<f64>, HybridReplayError> {
@@ -199,6 +207,20 @@ fn recorded_state(domain: Domain, raw: &[f64]) -> Value {
     }
 }
 
+/// The unit draws of each step as the environment consumes them: for an episode started by its
+/// reset, the reset's draws count towards the first step (`ReplayNoise`); a hand-made start
+/// replays from its state, so its reset's draws are not consumed.
+pub fn step_draws(episode: &HybridEpisode) -> Vec<Vec<f64>> {
+    let mut draws: Vec<Vec<f64>> = episode.steps.iter().map(|s| s.draws.clone()).collect();
+    if episode.crafted.is_none() {
+        match draws.first_mut() {
+            Some(first) => first.splice(0..0, episode.reset_draws.iter().copied()).for_each(drop),
+            None => draws.push(episode.reset_draws.clone()),
+        }
+    }
+    draws
+}
+
 /// Replays `episode`; the replay so far comes back with the error that stopped it, if any.
 pub fn replay_hybrid(episode: &HybridEpisode) -> (HybridReplay, Option<HybridReplayError>) {
     let mut out = HybridReplay {
@@ -218,23 +240,16 @@ pub fn replay_hybrid(episode: &HybridEpisode) -> (HybridReplay, Option<HybridRep
 fn run(episode: &HybridEpisode, out: &mut HybridReplay) -> Result<(), HybridReplayError> {
     let spec = spec_of(&episode.env)?;
     let domain = spec.domain;
-    let mut draws: Vec<Vec<f64>> = episode.steps.iter().map(|s| s.draws.clone()).collect();
+    let draws = step_draws(episode);
     let mut env = if episode.crafted.is_some() {
         // The recorded reset ran before the state was loaded; the replay starts from the state.
-        let (raw, time) = crafted_start(domain, &episode.initial_state)?;
+        let (raw, time) = recorded_start(domain, &episode.initial_state)?;
         let env = spec
             .build_at(NoiseSource::Recorded(draws), &raw, time)
             .map_err(|e| HybridReplayError::InitialState(e.to_string()))?;
         out.obs0 = env.observation().to_vec();
         env
     } else {
-        // The reset's draws count towards the first step (`ReplayNoise`).
-        let mut first = episode.reset_draws.clone();
-        first.extend(draws.first().into_iter().flatten());
-        match draws.first_mut() {
-            Some(d) => *d = first,
-            None => draws.push(first),
-        }
         let mut env = spec.build(NoiseSource::Recorded(draws));
         out.obs0 = env.reset(None).to_vec();
         env
@@ -243,7 +258,7 @@ fn run(episode: &HybridEpisode, out: &mut HybridReplay) -> Result<(), HybridRepl
         if env.outcome().is_some() {
             return Err(HybridReplayError::EndedEarly { ended: t, recorded: episode.steps.len() });
         }
-        let action = action_of(domain, t, step.action, &step.params)?;
+        let action = recorded_action(domain, t, step.action, &step.params)?;
         let result = env.step(&action).map_err(|cause| HybridReplayError::Step { step: t, cause })?;
         let mut record = json!({
             "action": step.action,

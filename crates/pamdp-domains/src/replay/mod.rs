@@ -19,10 +19,15 @@ mod check;
 mod compare;
 mod format;
 mod hybrid;
+mod hybrid_check;
 mod run;
 
 pub use check::{Failure, GoldenCheck, Tally};
 pub use compare::{Mismatch, compare};
 pub use format::{FormatError, GoldenEpisode, GoldenStep, InitialState, NoiseMode, parse_episode};
-pub use hybrid::{HybridEpisode, HybridReplay, HybridReplayError, HybridStep, replay_hybrid, spec_of};
+pub use hybrid::{
+    HybridEpisode, HybridReplay, HybridReplayError, HybridStep, recorded_action, recorded_start, replay_hybrid,
+    spec_of, step_draws,
+};
+pub use hybrid_check::{compare_hybrid, numbers_match};
 pub use run::{Replay, ReplayError, ReplayedEpisode, ReplayedStep, replay};

@@ -2,7 +2,7 @@
 
 import os
 from collections.abc import Callable, Sequence
-from typing import Any, final, overload
+from typing import Any, Final, final, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +11,7 @@ from typing_extensions import Self
 from pamdp.envs import DomainName, VariantName
 
 __all__ = [
+    "HARD_MOVE_ACTUATORS",
     "AgentFileError",
     "CoreAgent",
     "CoreEnv",
@@ -23,6 +24,9 @@ __all__ = [
     "presets",
     "run_experiment",
 ]
+
+HARD_MOVE_ACTUATORS: Final[int]
+"""Hard Move's default number of actuators."""
 
 class Error(Exception):
     """The base class of pamdp's own errors (bad input raises ValueError or TypeError instead)."""
@@ -41,13 +45,18 @@ class TrainingError(Error):
 
 @final
 class CoreEnv:
-    """One Goal or Platform environment (no Gymnasium API: see ``pamdp.envs``)."""
+    """One environment of any domain (no Gymnasium API: see ``pamdp.envs``)."""
 
-    def __new__(cls, domain: DomainName, variant: VariantName = "gym-port", seed: int = 0) -> Self: ...
+    def __new__(
+        cls, domain: DomainName, variant: VariantName = "gym-port", seed: int = 0, n_actuators: int | None = None
+    ) -> Self:
+        """``n_actuators`` is Hard Move's (``None``: the default); any other domain must leave it ``None``."""
     @property
     def domain(self) -> DomainName: ...
     @property
     def variant(self) -> VariantName: ...
+    @property
+    def n_actuators(self) -> int | None: ...
     @property
     def action_names(self) -> list[str]: ...
     @property
@@ -72,7 +81,7 @@ class CoreEnv:
 
 @final
 class CoreVecEnv:
-    """N copies of one Goal or Platform environment (no Gymnasium API: see ``pamdp.vector``)."""
+    """N copies of one environment of any domain (no Gymnasium API: see ``pamdp.vector``)."""
 
     def __new__(
         cls,
@@ -81,6 +90,7 @@ class CoreVecEnv:
         num_envs: int = 1,
         max_episode_steps: int | None = None,
         num_threads: int = 1,
+        n_actuators: int | None = None,
     ) -> Self: ...
     @property
     def num_envs(self) -> int: ...
@@ -122,7 +132,7 @@ def run_experiment(
 
 def presets() -> list[dict[str, Any]]:
     """Every built-in preset: ``name``, ``description``, ``family``, ``algorithm``, ``domain``,
-    ``variant``, ``episodes``, ``min_episodes``."""
+    ``variant``, ``n_actuators``, ``episodes``, ``min_episodes``."""
 
 @final
 class CoreAgent:
@@ -130,8 +140,15 @@ class CoreAgent:
 
     def __new__(cls, preset: str, seed: int = 0, overrides_json: str | None = None) -> Self: ...
     @staticmethod
-    def preset_for(algorithm: str, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
-        """The built-in preset of ``algorithm`` on ``domain`` in ``variant`` (``schedule``: ``"1"`` or ``"inf"``)."""
+    def preset_for(
+        algorithm: str,
+        domain: DomainName,
+        variant: VariantName,
+        schedule: str | None = None,
+        n_actuators: int | None = None,
+    ) -> str:
+        """The built-in preset of ``algorithm`` on ``domain`` in ``variant`` with ``n_actuators`` (Hard
+        Move's; ``schedule``: ``"1"`` or ``"inf"``, or PA-DDPG's ``"fixed"``)."""
     def learn(
         self,
         episodes: int,
@@ -169,6 +186,8 @@ class CoreAgent:
     def domain(self) -> DomainName: ...
     @property
     def variant(self) -> VariantName: ...
+    @property
+    def n_actuators(self) -> int | None: ...
     @property
     def seed(self) -> int: ...
     @property

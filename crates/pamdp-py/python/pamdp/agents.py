@@ -64,6 +64,10 @@ scalars); returning ``False`` stops training."""
 
 AgentT = TypeVar("AgentT", bound="BaseAgent")
 
+EnvKey = tuple[DomainName, VariantName, int | None]
+"""An environment as the presets tell them apart: its domain, variant and number of actuators
+(Hard Move's, ``None`` for the other domains)."""
+
 AnyCore = _core.CoreAgent | _core.CoreEnvAgent
 """The Rust agent: a session on one of pamdp's domains, or a deep agent on an environment of
 the user's own."""
@@ -95,30 +99,32 @@ class BaseAgent:
         seed: int = 0,
         **overrides: Any,
     ) -> None:
-        """An untrained agent for ``env`` (a registered id or an environment made from one).
+        """An untrained agent for ``env`` (a registered id or an environment made from one; Hard
+        Move's preset follows the number of actuators of an environment made with ``n_actuators``).
 
         ``env=None`` means the preset's environment if ``preset`` is given, else
         :data:`DEFAULT_ENV`. ``preset`` names any built-in preset of this class's algorithm;
         without it the preset follows from the environment. ``overrides`` are preset fields
         (nested dicts) merged into the preset. ``seed`` seeds training and sampled predictions.
         """
-        wanted = None if env is None else env_domain_variant(env)
-        name = preset if preset is not None else self._default_preset(*(wanted or ENV_VARIANTS[DEFAULT_ENV]))
+        wanted = None if env is None else env_key(env)
+        name = preset if preset is not None else self._default_preset(wanted or env_key(DEFAULT_ENV))
         self._init_core(_core.CoreAgent(name, check_seed(seed), _overrides_json(overrides)), wanted)
 
-    def _default_preset(self, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
-        """The built-in preset of this class for ``domain`` in ``variant``."""
-        return _core.CoreAgent.preset_for(self.ALGORITHM, domain, variant, schedule)
+    def _default_preset(self, env: EnvKey, schedule: str | None = None) -> str:
+        """The built-in preset of this class for ``env`` (Hard Move's: for its number of actuators)."""
+        domain, variant, n_actuators = env
+        return _core.CoreAgent.preset_for(self.ALGORITHM, domain, variant, schedule, n_actuators)
 
-    def _init_core(self, core: AnyCore, wanted: tuple[DomainName, VariantName] | None) -> None:
+    def _init_core(self, core: AnyCore, wanted: EnvKey | None) -> None:
         if core.algorithm != self.ALGORITHM:
             raise ValueError(
                 f"preset {core.preset_name!r} runs the {core.algorithm} algorithm, but {type(self).__name__} runs "
                 f"{self.ALGORITHM}; use {_class_for(core.algorithm).__name__} or another preset"
             )
-        if wanted is not None and isinstance(core, _core.CoreAgent) and wanted != (core.domain, core.variant):
+        if wanted is not None and isinstance(core, _core.CoreAgent) and wanted != _core_key(core):
             raise ValueError(
-                f"preset {core.preset_name!r} is for {_env_id(core.domain, core.variant)}, not {_env_id(*wanted)}"
+                f"preset {core.preset_name!r} is for {_describe(_core_key(core))}, not {_describe(wanted)}"
             )
         self._core = core
         self.history = None
@@ -254,9 +260,9 @@ class BaseAgent:
 
     @property
     def env_id(self) -> str:
-        """The registered environment id of the preset's domain and variant (for an agent of an
-        environment of your own: the environment's ``spec.id``, or its class's qualified name if
-        it has no spec)."""
+        """The registered environment id of the preset's domain and variant (Hard Move's number of
+        actuators is ``core.n_actuators``; for an agent of an environment of your own: the
+        environment's ``spec.id``, or its class's qualified name if it has no spec)."""
         if isinstance(self._core, _core.CoreAgent):
             return _env_id(self._core.domain, self._core.variant)
         return _own_env_id(None if self._bridge is None else self._bridge.env)
@@ -323,8 +329,8 @@ class QPAMDP(BaseAgent):
         self._k = _qpamdp_k(k)
         super().__init__(env, preset=preset, seed=seed, **overrides)
 
-    def _default_preset(self, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
-        return super()._default_preset(domain, variant, self._k)
+    def _default_preset(self, env: EnvKey, schedule: str | None = None) -> str:
+        return super()._default_preset(env, self._k)
 
 
 class DirectEnac(BaseAgent):
@@ -360,11 +366,15 @@ class DeepAgent(BaseAgent):
     """A deep agent as cycraig/MP-DQN runs it (``docs/deep.md``): the base of :class:`PDQN`,
     :class:`MPDQN`, :class:`SPDQN` and :class:`PADDPG`.
 
-    On pamdp's gym ports (``pamdp/Platform-v0``, ``pamdp/Goal-v0``) the agent is the built-in
-    ``{domain}-{algorithm}`` preset and trains on its own environment inside the core, as the other
-    agents do; it sees the reference's scaled observations and acts with scaled parameters, the
-    scaling being part of the agent (a plain ``gym.make`` environment steps with its actions).
-    Only the gym ports have deep presets.
+    On pamdp's gym ports (``pamdp/Platform-v0``, ``pamdp/Goal-v0``) and on the later domains
+    (``pamdp/Moving-v0``, ``pamdp/Sliding-v0``, ``pamdp/HardGoal-v0``, ``pamdp/CatchPoint-v0``,
+    ``pamdp/HardMove-v0``) the agent is the built-in ``{domain}-{algorithm}`` preset
+    (``hard-move{n}-{algorithm}`` for Hard Move with ``n`` actuators, from an environment made with
+    ``n_actuators=n``; only P-DQN and PA-DDPG have presets beyond 4 actuators) and trains on its
+    own environment inside the core, as the other agents do; on the gym ports it sees the
+    reference's scaled observations and acts with scaled parameters, the scaling being part of the
+    agent (a plain ``gym.make`` environment steps with its actions). The original variants have no
+    deep presets.
 
     ``env`` may also be any Gymnasium environment of your own with a parameterized action
     space (:mod:`pamdp.custom`: ``Tuple(Discrete(K), Tuple(Box_0, …, Box_{K-1}))``,
@@ -398,7 +408,7 @@ class DeepAgent(BaseAgent):
             super().__init__(env, preset=preset, seed=seed, **overrides)
             return
         spaces = param_spaces(env)
-        name = preset if preset is not None else self._default_preset(OWN_ENV_PRESET_DOMAIN, "gym-port")
+        name = preset if preset is not None else self._default_preset((OWN_ENV_PRESET_DOMAIN, "gym-port", None))
         bridge = EnvBridge(env, spaces)
         core = _core.CoreEnvAgent(
             bridge,
@@ -499,8 +509,8 @@ class PADDPG(DeepAgent):
         self._schedule = "fixed" if fixed_terminals else None
         super().__init__(env, preset=preset, seed=seed, **overrides)
 
-    def _default_preset(self, domain: DomainName, variant: VariantName, schedule: str | None = None) -> str:
-        return super()._default_preset(domain, variant, self._schedule)
+    def _default_preset(self, env: EnvKey, schedule: str | None = None) -> str:
+        return super()._default_preset(env, self._schedule)
 
 
 AGENT_CLASSES: tuple[type[BaseAgent], ...] = (QPAMDP, DirectEnac, FixedSarsa, PDQN, MPDQN, SPDQN, PADDPG)
@@ -509,9 +519,11 @@ AGENT_CLASSES: tuple[type[BaseAgent], ...] = (QPAMDP, DirectEnac, FixedSarsa, PD
 
 def presets() -> list[dict[str, Any]]:
     """Every built-in preset, as ``pamdp presets`` lists them: one dict each with ``name``,
-    ``description``, ``family``, ``algorithm``, ``env_id``, ``episodes`` (its default budget) and
-    ``min_episodes`` (the shortest run that reaches the algorithm's first update); the agent
-    class of a preset is the one whose ``ALGORITHM`` is its ``algorithm``."""
+    ``description``, ``family``, ``algorithm``, ``env_id``, ``n_actuators`` (the number of
+    actuators of a Hard Move preset, to give ``gymnasium.make(env_id, n_actuators=…)``; ``None``
+    for the other domains), ``episodes`` (its default budget) and ``min_episodes`` (the shortest
+    run that reaches the algorithm's first update); the agent class of a preset is the one whose
+    ``ALGORITHM`` is its ``algorithm``."""
     return [
         {**{k: v for k, v in p.items() if k not in ("domain", "variant")}, "env_id": _env_id(p["domain"], p["variant"])}
         for p in _core.presets()
@@ -545,12 +557,13 @@ def _load_core(path: str | os.PathLike[str], seed: int | None, env: Any) -> tupl
     return core, bridge
 
 
-def env_domain_variant(env: Any) -> tuple[DomainName, VariantName]:
-    """The ``(domain, variant)`` of a registered id or of an environment made from one."""
+def env_key(env: Any) -> EnvKey:
+    """The ``(domain, variant, n_actuators)`` of a registered id (with its default number of
+    actuators) or of an environment made from one."""
     if isinstance(env, str):
         if env not in ENV_VARIANTS:
             raise ValueError(f"unknown environment {env!r}; the pamdp environments are {', '.join(ENV_VARIANTS)}")
-        return ENV_VARIANTS[env]
+        return _core_key(_core.CoreEnv(*ENV_VARIANTS[env]))
     core = getattr(getattr(env, "unwrapped", env), "core", None)
     if not isinstance(core, _core.CoreEnv):
         own = (
@@ -559,7 +572,21 @@ def env_domain_variant(env: Any) -> tuple[DomainName, VariantName]:
         raise TypeError(
             f"env must be a pamdp environment id or an environment made from one{own}, got {type(env).__name__}"
         )
-    return core.domain, core.variant
+    return _core_key(core)
+
+
+def _core_key(core: _core.CoreEnv | _core.CoreAgent) -> EnvKey:
+    """The environment of a core environment or of a core agent's preset."""
+    return core.domain, core.variant, core.n_actuators
+
+
+def _describe(env: EnvKey) -> str:
+    """``env``'s registered id, with its number of actuators where it is not the default."""
+    domain, variant, n_actuators = env
+    env_id = _env_id(domain, variant)
+    if n_actuators == _core.CoreEnv(domain, variant).n_actuators:
+        return env_id
+    return f"{env_id} with n_actuators={n_actuators}"
 
 
 def _own_env_id(env: Any) -> str:

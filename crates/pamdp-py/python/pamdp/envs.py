@@ -1,4 +1,5 @@
-"""Gymnasium environments for the paper's two domains, simulated by the Rust core.
+"""Gymnasium environments for the paper's two domains and the later literature's five,
+simulated by the Rust core.
 
 Observations are ``Box(float32)`` vectors; their bounds come from the Rust core (``±inf``
 where a value is unbounded):
@@ -8,14 +9,31 @@ where a value is unbounded):
   ball position and velocity, player and keeper orientation.
 * Platform ``gym-port``: the 9 scaled features of the gym port, each in ``[0, 1]``.
 * Platform ``original``: the 4 raw values ``[x, vx, enemy x, enemy dx]``.
+* Moving and Sliding (gym-hybrid's ``Moving-v0``, ``Sliding-v0``): the 10 values
+  ``[x, y, speed, cos θ, sin θ, target x, target y, d, flag, step/200]`` — the agent on the field
+  ``[-1, 1]²``, its heading θ, the target circle's centre, the distance d to it and a flag that is
+  1 within the target's radius 0.1.
+* Hard Goal (HyAR): 17 values, Goal's 14 raw ones, the unit vector from the keeper to the ball and
+  the keeper's projection onto the goal line, each scaled by the reference's boxes onto about
+  ``[-1, 1]`` (unclipped: only the last three are bounded).
+* Catch Point and Hard Move (HyAR's particle world): the 4 values ``[vx, vy, Lx − px, Ly − py]``,
+  the agent's velocity and the landmark's offset from it (unbounded).
+
+The later domains have no variants (their cores report the default, ``gym-port``). Hard Move
+takes ``n_actuators`` (default :data:`HARD_MOVE_ACTUATORS`; HyAR evaluates 4, 6, 8 and 10, the
+core accepts what ``pamdp_domains::EnvSpec::validate`` accepts, 1 to 12), with ``2**n_actuators``
+discrete actions; any other domain given ``n_actuators`` raises ``ValueError``.
+``docs/hybrid-domains.md`` describes the later domains' dynamics, rewards and endings.
 
 Actions are ``(index, parameters)``. With ``action_format="tuple"`` (the default, as
 gym-goal and gym-platform) the action space is
 ``Tuple(Discrete(k), Tuple(Box_0, …, Box_{k-1}))`` and only the chosen action's box is read;
 with ``"oneof"`` it is ``OneOf((Box_0, …, Box_{k-1}))`` and actions are ``(index, params)``.
 ``step`` accepts both forms whatever the space (the Rust core reads them). Parameters outside
-the box are handled as the variant does (clipped by the gym port); non-finite ones raise
-``ValueError``.
+the box are handled as the domain does (the gym ports, Moving and Sliding clip them, Hard Goal
+leaves them to Goal's own clip after its scaling, Catch Point and Hard Move use them as given);
+non-finite ones raise ``ValueError``. An action without parameters (Moving's
+and Sliding's ``break``) has a box of shape ``(0,)``.
 
 ``step``'s ``info`` holds ``frames`` (simulator frames the decision ran), ``executed_params``
 (the parameters as executed, padded with zeros to the longest action's dimension so that
@@ -34,11 +52,18 @@ from gymnasium import spaces
 from pamdp import _core
 from pamdp.seeds import check_seed, draw_seed
 
-DomainName = Literal["goal", "platform"]
-"""A domain: Robot Soccer Goal or Platform."""
+DomainName = Literal["goal", "platform", "moving", "sliding", "hard-goal", "catch-point", "hard-move"]
+"""A domain: the paper's Robot Soccer Goal or Platform, or a later one (``docs/hybrid-domains.md``)."""
 
 VariantName = Literal["gym-port", "original"]
-"""A variant: the gym ports (gym-goal, gym-platform, as MP-DQN uses them) or the paper author's code."""
+"""A variant: the gym ports (gym-goal, gym-platform, as MP-DQN uses them) or the paper author's code.
+The later domains have none and report the default, ``gym-port``."""
+
+PAPER_DOMAINS: tuple[DomainName, ...] = ("goal", "platform")
+"""The paper's domains, the only ones with variants."""
+
+HARD_MOVE_ACTUATORS: int = _core.HARD_MOVE_ACTUATORS
+"""Hard Move's default number of actuators, 4 (HyAR's scripts' default)."""
 
 ActionFormat = Literal["tuple", "oneof"]
 """An action format: Gymnasium's ``Tuple`` space (as gym-goal and gym-platform) or ``OneOf``."""
@@ -51,8 +76,30 @@ ENV_VARIANTS: dict[str, tuple[DomainName, VariantName]] = {
     "pamdp/Platform-v0": ("platform", "gym-port"),
     "pamdp/Goal-orig-v0": ("goal", "original"),
     "pamdp/Platform-orig-v0": ("platform", "original"),
+    "pamdp/Moving-v0": ("moving", "gym-port"),
+    "pamdp/Sliding-v0": ("sliding", "gym-port"),
+    "pamdp/HardGoal-v0": ("hard-goal", "gym-port"),
+    "pamdp/CatchPoint-v0": ("catch-point", "gym-port"),
+    "pamdp/HardMove-v0": ("hard-move", "gym-port"),
 }
-"""The registered environment ids with their domain and variant."""
+"""The registered environment ids with their domain and variant (the later domains' the default,
+``gym-port``; ``pamdp/HardMove-v0`` takes ``n_actuators``)."""
+
+
+def env_class_name(domain: DomainName) -> str:
+    """The name of ``domain``'s environment class without its ``Env`` suffix (``hard-goal`` →
+    ``HardGoal``), as its registration's entry points name it."""
+    return "".join(part.capitalize() for part in domain.split("-"))
+
+
+def check_n_actuators(n_actuators: Any) -> int | None:
+    """``n_actuators`` if it is ``None`` or an integer (the Rust core checks its range and its
+    domain); ``TypeError`` otherwise."""
+    if n_actuators is None:
+        return None
+    if isinstance(n_actuators, (bool, np.bool_)) or not isinstance(n_actuators, (int, np.integer)):
+        raise TypeError(f"n_actuators must be an integer, got {type(n_actuators).__name__}")
+    return int(n_actuators)
 
 
 class PamdpEnv(gym.Env):
@@ -66,12 +113,15 @@ class PamdpEnv(gym.Env):
         variant: VariantName = "gym-port",
         action_format: ActionFormat = "tuple",
         render_mode: str | None = None,
+        n_actuators: int | None = None,
     ) -> None:
+        """``domain`` in ``variant`` (the paper's domains only), with ``n_actuators`` (Hard Move
+        only; ``None``: :data:`HARD_MOVE_ACTUATORS`)."""
         if action_format not in ACTION_FORMATS:
             raise ValueError(f"action_format must be one of {ACTION_FORMATS}, got {action_format!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.core = _core.CoreEnv(domain, variant)
+        self.core = _core.CoreEnv(domain, variant, n_actuators=check_n_actuators(n_actuators))
         self.action_format = action_format
         self.render_mode = render_mode
         self._boxes = tuple(
@@ -148,18 +198,83 @@ class PamdpEnv(gym.Env):
 
 
 class GoalEnv(PamdpEnv):
-    """Robot Soccer Goal: kick-to ``(x, y)``, shoot-goal-left ``(h)``, shoot-goal-right ``(h)``."""
+    """Robot Soccer Goal: kick-to ``(x, y)``, shoot-goal-left ``(h)``, shoot-goal-right ``(h)``.
+
+    ``n_actuators`` (here and in the other domains' classes but Hard Move's) is accepted only so
+    that ``gym.make(id, n_actuators=…)`` raises the core's ``ValueError``: only Hard Move has
+    actuators."""
 
     def __init__(
-        self, variant: VariantName = "gym-port", action_format: ActionFormat = "tuple", render_mode: str | None = None
+        self,
+        variant: VariantName = "gym-port",
+        action_format: ActionFormat = "tuple",
+        render_mode: str | None = None,
+        n_actuators: int | None = None,
     ):
-        super().__init__("goal", variant, action_format, render_mode)
+        super().__init__("goal", variant, action_format, render_mode, n_actuators)
 
 
 class PlatformEnv(PamdpEnv):
     """Platform: run ``(power)``, hop ``(dx)``, leap ``(dx)``."""
 
     def __init__(
-        self, variant: VariantName = "gym-port", action_format: ActionFormat = "tuple", render_mode: str | None = None
+        self,
+        variant: VariantName = "gym-port",
+        action_format: ActionFormat = "tuple",
+        render_mode: str | None = None,
+        n_actuators: int | None = None,
     ):
-        super().__init__("platform", variant, action_format, render_mode)
+        super().__init__("platform", variant, action_format, render_mode, n_actuators)
+
+
+class MovingEnv(PamdpEnv):
+    """Moving (gym-hybrid): accelerate ``(a)``, turn ``(r)``, break ``()``; the agent moves along
+    its heading."""
+
+    def __init__(
+        self, action_format: ActionFormat = "tuple", render_mode: str | None = None, n_actuators: int | None = None
+    ):
+        super().__init__("moving", "gym-port", action_format, render_mode, n_actuators)
+
+
+class SlidingEnv(PamdpEnv):
+    """Sliding (gym-hybrid): Moving's actions, the agent keeping a separate direction of travel
+    (inertia)."""
+
+    def __init__(
+        self, action_format: ActionFormat = "tuple", render_mode: str | None = None, n_actuators: int | None = None
+    ):
+        super().__init__("sliding", "gym-port", action_format, render_mode, n_actuators)
+
+
+class HardGoalEnv(PamdpEnv):
+    """Hard Goal (HyAR): kick-to ``(x, y)`` and ten shots ``(t)``, five goal segments through each
+    of Goal's two shots, every parameter nominally in ``[-1, 1]``."""
+
+    def __init__(
+        self, action_format: ActionFormat = "tuple", render_mode: str | None = None, n_actuators: int | None = None
+    ):
+        super().__init__("hard-goal", "gym-port", action_format, render_mode, n_actuators)
+
+
+class CatchPointEnv(PamdpEnv):
+    """Catch Point (HyAR): move ``(p)``, a push at the angle ``p·π`` from +y, and catch ``(p)``,
+    which does not push."""
+
+    def __init__(
+        self, action_format: ActionFormat = "tuple", render_mode: str | None = None, n_actuators: int | None = None
+    ):
+        super().__init__("catch-point", "gym-port", action_format, render_mode, n_actuators)
+
+
+class HardMoveEnv(PamdpEnv):
+    """Hard Move (HyAR) with ``n_actuators`` actuators: ``2**n_actuators`` actions ``move-<bits>``,
+    each switching a subset of them on with a strength ``(a)``."""
+
+    def __init__(
+        self,
+        n_actuators: int = HARD_MOVE_ACTUATORS,
+        action_format: ActionFormat = "tuple",
+        render_mode: str | None = None,
+    ):
+        super().__init__("hard-move", "gym-port", action_format, render_mode, n_actuators)

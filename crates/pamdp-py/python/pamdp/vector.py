@@ -28,7 +28,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from pamdp import _core
-from pamdp.envs import ActionFormat, DomainName, PamdpEnv, VariantName
+from pamdp.envs import HARD_MOVE_ACTUATORS, ActionFormat, DomainName, PamdpEnv, VariantName, check_n_actuators
 from pamdp.seeds import check_seed, draw_seed
 
 
@@ -50,11 +50,17 @@ class PamdpVectorEnv(VectorEnv):
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
         num_threads: int = 1,
+        n_actuators: int | None = None,
     ) -> None:
+        """``num_envs`` copies of ``domain`` in ``variant`` with ``n_actuators`` (Hard Move only),
+        as :class:`pamdp.envs.PamdpEnv` takes them, truncated after ``max_episode_steps``."""
         num_threads = _positive_int("num_threads", num_threads)
         self.num_envs = _positive_int("num_envs", num_envs)
-        single = PamdpEnv(domain, variant, action_format, render_mode)
-        self.core = _core.CoreVecEnv(domain, variant, self.num_envs, max_episode_steps, num_threads)
+        n_actuators = check_n_actuators(n_actuators)
+        single = PamdpEnv(domain, variant, action_format, render_mode, n_actuators)
+        self.core = _core.CoreVecEnv(
+            domain, variant, self.num_envs, max_episode_steps, num_threads, n_actuators=n_actuators
+        )
         self.action_format = action_format
         self.render_mode = render_mode
         self.single_observation_space = single.observation_space
@@ -147,4 +153,54 @@ class PlatformVectorEnv(PamdpVectorEnv):
         super().__init__("platform", num_envs, variant, action_format, **kwargs)
 
 
-__all__ = ["GoalVectorEnv", "PamdpVectorEnv", "PlatformVectorEnv"]
+class MovingVectorEnv(PamdpVectorEnv):
+    """``num_envs`` copies of Moving."""
+
+    def __init__(self, num_envs: int = 1, action_format: ActionFormat = "tuple", **kwargs: Any):
+        super().__init__("moving", num_envs, action_format=action_format, **kwargs)
+
+
+class SlidingVectorEnv(PamdpVectorEnv):
+    """``num_envs`` copies of Sliding."""
+
+    def __init__(self, num_envs: int = 1, action_format: ActionFormat = "tuple", **kwargs: Any):
+        super().__init__("sliding", num_envs, action_format=action_format, **kwargs)
+
+
+class HardGoalVectorEnv(PamdpVectorEnv):
+    """``num_envs`` copies of Hard Goal."""
+
+    def __init__(self, num_envs: int = 1, action_format: ActionFormat = "tuple", **kwargs: Any):
+        super().__init__("hard-goal", num_envs, action_format=action_format, **kwargs)
+
+
+class CatchPointVectorEnv(PamdpVectorEnv):
+    """``num_envs`` copies of Catch Point."""
+
+    def __init__(self, num_envs: int = 1, action_format: ActionFormat = "tuple", **kwargs: Any):
+        super().__init__("catch-point", num_envs, action_format=action_format, **kwargs)
+
+
+class HardMoveVectorEnv(PamdpVectorEnv):
+    """``num_envs`` copies of Hard Move with ``n_actuators`` actuators."""
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        n_actuators: int = HARD_MOVE_ACTUATORS,
+        action_format: ActionFormat = "tuple",
+        **kwargs: Any,
+    ):
+        super().__init__("hard-move", num_envs, action_format=action_format, n_actuators=n_actuators, **kwargs)
+
+
+__all__ = [
+    "CatchPointVectorEnv",
+    "GoalVectorEnv",
+    "HardGoalVectorEnv",
+    "HardMoveVectorEnv",
+    "MovingVectorEnv",
+    "PamdpVectorEnv",
+    "PlatformVectorEnv",
+    "SlidingVectorEnv",
+]
