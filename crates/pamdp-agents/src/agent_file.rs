@@ -300,13 +300,22 @@ impl AgentFile {
     /// only) cannot be written: build a session from it and save that.
     pub fn save(&self, path: &Path) -> Result<(), AgentFileError> {
         self.write_sidecar(path)?;
-        let text =
-            serde_json::to_string_pretty(&self.to_json(path)?).map_err(|e| AgentFileError::malformed(path, e))?;
-        write_atomically(path, |out| {
-            out.write_all(text.as_bytes())?;
-            out.write_all(b"\n")
-        })
-        .map_err(AgentFileError::from)
+        let bytes = self.encode(path)?;
+        write_atomically(path, |out| out.write_all(&bytes)).map_err(AgentFileError::from)
+    }
+
+    /// The bytes [`AgentFile::save`] writes to `path` (pretty-printed JSON and a newline); the
+    /// bulk state beside it is [`AgentFile::sidecar`].
+    pub fn encode(&self, path: &Path) -> Result<Vec<u8>, AgentFileError> {
+        let mut bytes =
+            serde_json::to_vec_pretty(&self.to_json(path)?).map_err(|e| AgentFileError::malformed(path, e))?;
+        bytes.push(b'\n');
+        Ok(bytes)
+    }
+
+    /// The learner's bulk state (a replay memory), saved beside the file; `None` if it has none.
+    pub fn sidecar(&self) -> Option<&[u8]> {
+        self.sidecar.as_deref()
     }
 
     /// The file's contents in the current format version, as JSON; `path` names the file in

@@ -165,3 +165,31 @@ fn reproduce_names_its_suites_and_keeps_the_deep_options_to_deep() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("deep"), "the suites are listed: {}", text(&out.stderr));
 }
+
+#[test]
+fn a_sweep_runs_every_point_plots_them_and_checks_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("sweep.toml");
+    std::fs::write(
+        &config,
+        "name = \"gammas\"\npreset = \"goal-fixed-sarsa-orig\"\nruns = 2\nepisodes = 200\nseed = 1\n\
+         [evaluation]\nevery = 100\nepisodes = 5\n[sweep]\nalgorithm.sarsa.gamma = [0.9, 0.99]\n",
+    )
+    .unwrap();
+    let checked = ok(&pamdp(&["check-config", path(&config)]));
+    assert!(checked.starts_with("# sweep point 1 of 2: algorithm.sarsa.gamma=0.9\n"), "{checked}");
+    assert!(checked.contains("# sweep point 2 of 2: algorithm.sarsa.gamma=0.99\n") && checked.contains("gamma = 0.99"));
+    let out = tmp.path().join("gammas");
+    let stdout = ok(&pamdp(&["run", path(&config), "--out", path(&out), "--jobs", "2"]));
+    assert!(stdout.contains("algorithm.sarsa.gamma=0.99: 2 runs computed, 0 already complete"), "{stdout}");
+    assert!(stdout.contains("gammas: 2 points compared in"), "{stdout}");
+    for point in ["algorithm.sarsa.gamma=0.9", "algorithm.sarsa.gamma=0.99"] {
+        assert!(out.join(point).join("summary.csv").is_file(), "{point}");
+    }
+    assert!(out.join("report.md").is_file() && out.join("sweep.csv").is_file());
+    let plotted = ok(&pamdp(&["plot", path(&out), "--metric", "window"]));
+    assert!(plotted.contains("window.png"), "{plotted}");
+    assert_figure(&out.join("window"));
+    let again = ok(&pamdp(&["run", path(&config), "--out", path(&out)]));
+    assert!(again.contains("algorithm.sarsa.gamma=0.9: 0 runs computed, 2 already complete"), "{again}");
+}

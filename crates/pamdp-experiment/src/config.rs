@@ -33,6 +33,9 @@ use crate::error::ExperimentError;
 ///
 /// [overrides]                      # any preset field, by its path
 /// algorithm.schedule.relearn_episodes = 25
+///
+/// [sweep]                          # optional: a grid of preset fields (`crate::sweep`)
+/// algorithm.sarsa.lambda = [0.2, 0.5]
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -72,6 +75,10 @@ pub struct ExperimentConfig {
     /// Changes to the preset, as a table of its fields (`algorithm.sarsa.lambda = 0.2`).
     #[serde(default)]
     pub overrides: toml::Table,
+    /// A grid of preset fields to sweep, each a list of values (`algorithm.q_optimiser.lr =
+    /// [0.001, 0.0001]`): the config is then one experiment per point (`crate::sweep`).
+    #[serde(default, skip_serializing_if = "toml::Table::is_empty")]
+    pub sweep: toml::Table,
 }
 
 /// When and how long the greedy policy is evaluated (MP-DQN's protocol, `docs/algorithms.md`
@@ -221,6 +228,11 @@ impl ExperimentConfig {
     /// Applies the overrides to the preset, fills the defaults and checks every value.
     pub fn resolve(self, path: &Path, cli: CliOverrides) -> Result<ResolvedConfig, ExperimentError> {
         let err = |message: String| config_error(path, message);
+        if !self.sweep.is_empty() {
+            return Err(err("key `sweep`: this config is a sweep, one experiment per point; run it with `pamdp run` \
+                            (or `pamdp.ray.run_experiment`)"
+                .into()));
+        }
         let base = AgentPreset::builtin(&self.preset).map_err(|e| err(format!("key `preset`: {e}")))?;
         let preset = merge_overrides(&base, &self.overrides)
             .map_err(|e| err(format!("key `overrides.{}`: {}", e.key, e.message)))?;

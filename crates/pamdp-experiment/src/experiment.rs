@@ -24,7 +24,10 @@ use rayon::prelude::*;
 use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
 use crate::manifest::{MANIFEST, Manifest};
-use pamdp_agents::records::{Metric, read_episodes, read_evals, run_file_name, write_episodes, write_evals};
+use pamdp_agents::records::{Metric, read_episodes, read_evals, run_file_name};
+
+use crate::manifest::StoppedRun;
+use crate::run_files::RunFiles;
 
 use crate::runner::run_one_until;
 use crate::shard::Shard;
@@ -281,6 +284,47 @@ impl<'a> Prepared<'a> {
     }
 }
 
+/// Makes `dir` the results directory of `config` for runs computed elsewhere (by another
+/// process, or machines of a cluster) and stored with [`RunFiles::store`]: checks it as
+/// [`run_experiment`] does (another config's results are refused unless `force`, which clears
+/// them), writes the manifest and returns the runs still to compute (all of them, [`Shard::ALL`]).
+/// [`close_experiment`] then writes the summaries.
+pub fn open_experiment(
+    config: &ResolvedConfig,
+    dir: &Path,
+    force: bool,
+    save_agents: bool,
+) -> Result<Vec<usize>, ExperimentError> {
+    let request = RunRequest { jobs: 1, shard: Shard::ALL, force, save_agents };
+    Ok(Prepared::new(config, dir, &request)?.pending)
+}
+
+/// Finishes a directory [`open_experiment`] opened, once its runs are stored: writes the
+/// summaries over its complete runs and the manifest, with `seconds` more wall time and the
+/// runs a scheduler `stopped` early. Returns the number of complete runs.
+pub fn close_experiment(
+    config: &ResolvedConfig,
+    dir: &Path,
+    seconds: f64,
+    stopped: &[StoppedRun],
+) -> Result<usize, ExperimentError> {
+    let mut manifest = match Manifest::read(dir)? {
+        Some(m) if m.config.same_results_as(config) => m,
+        _ => {
+            return Err(ExperimentError::Mismatch {
+                path: dir.to_path_buf(),
+                message: "was not opened for this config (no manifest of it)".into(),
+            });
+        }
+    };
+    let complete = summarise_dir(dir, config)?;
+    manifest.wall_seconds += seconds.max(0.0);
+    manifest.stopped = stopped.to_vec();
+    manifest.finish();
+    manifest.write(dir)?;
+    Ok(complete)
+}
+
 /// Computes run `run` of `config` into `dir` (from its checkpoint, if there is one) and
 /// reports it to `progress`.
 fn compute_run(
@@ -295,11 +339,7 @@ fn compute_run(
     }
     let checkpoint = (config.checkpoint_every > 0).then(|| checkpoint_path(dir, run));
     let out = run_one_until(config, run, checkpoint.as_deref(), &|| progress.cancelled())?;
-    if request.save_agents {
-        out.session.save(&agent_path(dir, run))?;
-    }
-    write_episodes(&episodes_path(dir, run), &out.episodes)?;
-    write_evals(&evals_path(dir, run), &out.evals)?;
+    RunFiles::of(run, &out, request.save_agents)?.store(dir)?;
     if let Some(path) = checkpoint {
         for file in [pamdp_agents::AgentFile::sidecar_path(&path), path] {
             if file.is_file() {

@@ -19,14 +19,18 @@ pub mod manifest;
 pub mod plot;
 pub mod report;
 pub mod reproduce;
+pub mod run_files;
 pub mod runner;
 pub mod seeds;
 pub mod shard;
 pub mod summary;
+pub mod sweep;
 
 pub use config::{CliOverrides, ExperimentConfig, ResolvedConfig};
 pub use error::ExperimentError;
 pub use experiment::{
-    NoProgress, Progress, RunReport, RunRequest, default_jobs, merge, run_experiment, run_experiments,
+    NoProgress, Progress, RunReport, RunRequest, close_experiment, default_jobs, merge, open_experiment,
+    run_experiment, run_experiments,
 };
 pub use shard::Shard;
+pub use sweep::{Experiment, ResolvedSweep, run_sweep};

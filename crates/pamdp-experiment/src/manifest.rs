@@ -47,6 +47,20 @@ pub struct Manifest {
     /// ran or resumed it.
     #[serde(default)]
     pub wall_seconds: f64,
+    /// The runs a sweep's scheduler stopped early in the last command (Ray Tune's ASHA, say):
+    /// they have no files, so the summaries leave them out, and a later run computes them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stopped: Vec<StoppedRun>,
+}
+
+/// A run stopped before its budget by a scheduler.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StoppedRun {
+    /// The run's index.
+    pub run: usize,
+    /// The training episodes it had completed at its last evaluation.
+    pub at_episode: u64,
 }
 
 impl Manifest {
@@ -64,6 +78,7 @@ impl Manifest {
             started_unix_s: now(),
             finished_unix_s: None,
             wall_seconds: 0.0,
+            stopped: Vec::new(),
         }
     }
 

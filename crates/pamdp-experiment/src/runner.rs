@@ -26,20 +26,48 @@ pub struct RunOutput {
     pub seconds: f64,
 }
 
+/// Watches a run as it is computed, and can stop it.
+pub trait RunWatch {
+    /// Whether to abandon the run; asked after every training episode.
+    fn cancelled(&self) -> bool {
+        false
+    }
+
+    /// Told every greedy evaluation as soon as it is made (the one after training too);
+    /// `ControlFlow::Break` abandons the run (a scheduler stopping a poor trial early). The run's
+    /// results do not depend on the watcher.
+    fn evaluated(&self, _evaluation: &EvalRow) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+}
+
+/// Watches nothing and never stops a run.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Unwatched;
+
+impl RunWatch for Unwatched {}
+
+/// Stops a run when the closure returns true.
+impl<F: Fn() -> bool> RunWatch for F {
+    fn cancelled(&self) -> bool {
+        self()
+    }
+}
+
 /// Runs run `run` of `config`. Its output depends only on the config and `run`.
 pub fn run_one(config: &ResolvedConfig, run: usize) -> Result<RunOutput, ExperimentError> {
-    run_one_until(config, run, None, &|| false)
+    run_one_until(config, run, None, &Unwatched)
 }
 
 /// [`run_one`], going on from the checkpoint at `checkpoint` if there is one (and writing one
 /// there every `config.checkpoint_every` episodes), and abandoned with
-/// [`ExperimentError::Interrupted`] as soon as `cancelled()` is true (it is asked after every
-/// training episode).
+/// [`ExperimentError::Interrupted`] as soon as `watch` says so ([`RunWatch::cancelled`] is
+/// asked after every training episode, [`RunWatch::evaluated`] told every evaluation).
 pub fn run_one_until(
     config: &ResolvedConfig,
     run: usize,
     checkpoint: Option<&Path>,
-    cancelled: &dyn Fn() -> bool,
+    watch: &dyn RunWatch,
 ) -> Result<RunOutput, ExperimentError> {
     let start = Instant::now();
     let metric = Metric::for_domain(config.preset.env().domain);
@@ -67,11 +95,15 @@ pub fn run_one_until(
                 let done = record.episode + 1;
                 if every > 0 && done % every == 0 && eval_error.is_none() {
                     match evaluator.evaluate(length(done)) {
-                        Ok(e) => evals.push(EvalRow::from_summary(done, &e)),
+                        Ok(e) => {
+                            let row = EvalRow::from_summary(done, &e);
+                            interrupted = watch.evaluated(&row).is_break();
+                            evals.push(row);
+                        }
                         Err(e) => eval_error = Some(e),
                     }
                 }
-                interrupted = cancelled();
+                interrupted = interrupted || watch.cancelled();
                 let pause = checkpoint_every > 0 && done % checkpoint_every == 0;
                 if interrupted || pause { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
             })
@@ -92,7 +124,10 @@ pub fn run_one_until(
     let ran = session.episodes();
     if evals.last().is_none_or(|e| e.at_episode != ran) {
         let e = session.evaluate(length(ran)).map_err(|cause| ExperimentError::Eval { run, cause })?;
-        evals.push(EvalRow::from_summary(ran, &e));
+        let row = EvalRow::from_summary(ran, &e);
+        // The run is complete: a request to stop it now changes nothing.
+        let _ = watch.evaluated(&row);
+        evals.push(row);
     }
     Ok(RunOutput { episodes, evals, session, seconds: start.elapsed().as_secs_f64() })
 }

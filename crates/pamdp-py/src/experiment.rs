@@ -13,8 +13,8 @@ use pyo3::types::PyDict;
 
 use pamdp_experiment::summary::{EvalSummaryRow, Stats, SummaryRow, read_eval_summary, read_summary};
 use pamdp_experiment::{
-    CliOverrides, ExperimentConfig, ExperimentError, Progress, ResolvedConfig, RunReport, RunRequest, Shard,
-    default_jobs, run_experiment as run,
+    CliOverrides, Experiment, ExperimentConfig, ExperimentError, Progress, ResolvedConfig, RunReport, RunRequest,
+    Shard, default_jobs, run_experiment as run,
 };
 
 use pamdp_agents::csv_table::CsvError;
@@ -91,17 +91,31 @@ pub fn run_experiment<'py>(
 }
 
 fn resolve(config: &str, from_file: bool, cli: CliOverrides) -> PyResult<ResolvedConfig> {
+    match resolve_any(config, from_file, cli)? {
+        Experiment::Single(config) => Ok(config),
+        Experiment::Sweep(sweep) => Err(PyValueError::new_err(format!(
+            "experiment config: `{}` is a sweep ([sweep], {} points): run it with `pamdp run` or \
+             `pamdp.ray.run_experiment`",
+            sweep.name,
+            sweep.points.len()
+        ))),
+    }
+}
+
+/// An experiment config — a TOML file's path if `from_file`, else the config's fields as JSON —
+/// resolved: one experiment, or every point of a sweep.
+pub(crate) fn resolve_any(config: &str, from_file: bool, cli: CliOverrides) -> PyResult<Experiment> {
     if from_file {
         let path = Path::new(config);
         if !path.is_file() {
             return Err(PyFileNotFoundError::new_err(format!("experiment config {config}: no such file")));
         }
-        return ResolvedConfig::load(path, cli).map_err(experiment_error);
+        return Experiment::load(path, cli).map_err(experiment_error);
     }
     let mut de = serde_json::Deserializer::from_str(config);
     let parsed: ExperimentConfig = serde_path_to_error::deserialize(&mut de)
         .map_err(|e| PyValueError::new_err(format!("experiment config: key `{}`: {}", e.path(), e.inner())))?;
-    parsed.resolve(Path::new("experiment config"), cli).map_err(experiment_error)
+    Experiment::resolve(parsed, Path::new("experiment config"), cli).map_err(experiment_error)
 }
 
 /// Runs the experiment on a worker thread with the GIL released; the calling thread checks for
@@ -137,7 +151,9 @@ fn run_watching_signals(
     }
 }
 
-fn experiment_error(err: ExperimentError) -> PyErr {
+/// The Python exception for an experiment error: a file's `OSError`, a bad config's
+/// `ValueError`, otherwise [`Error`].
+pub(crate) fn experiment_error(err: ExperimentError) -> PyErr {
     let message = chain(&err);
     let file = match &err {
         ExperimentError::File(e) | ExperimentError::Csv(CsvError::File(e)) => Some(e),
@@ -152,7 +168,8 @@ fn experiment_error(err: ExperimentError) -> PyErr {
     }
 }
 
-fn summary_dict<'py>(
+/// The summary of the results in `dir` (see [`run_experiment`]'s return value).
+pub(crate) fn summary_dict<'py>(
     py: Python<'py>,
     config: &ResolvedConfig,
     dir: &Path,

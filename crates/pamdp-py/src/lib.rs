@@ -6,7 +6,8 @@
 //! holds its logic); [`actions`], the one reader of Python actions for both; [`agent::CoreAgent`], a training session of any learner, trained and queried from
 //! Python, and [`agent::presets`], the built-in presets; [`env_agent::CoreEnvAgent`], a deep
 //! agent training on a user's own Gymnasium environment stepped through Python;
-//! [`experiment::run_experiment`], `pamdp run` from Python; the exceptions of [`errors`]; and
+//! [`experiment::run_experiment`], `pamdp run` from Python; [`remote`], its pieces for a driver
+//! of many machines (the Ray driver of `pamdp.ray`); the exceptions of [`errors`]; and
 //! `HARD_MOVE_ACTUATORS`, Hard Move's default number of actuators.
 //! The Gymnasium environments and the stable-baselines3-style agents themselves are pure
 //! Python (`python/pamdp/envs.py`, `python/pamdp/agents.py`), because a `#[pyclass]` cannot
@@ -19,6 +20,7 @@ pub mod core_env;
 pub mod env_agent;
 pub mod errors;
 pub mod experiment;
+pub mod remote;
 pub mod simulator;
 pub mod sink;
 pub mod vector;
@@ -32,6 +34,14 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<core_env::CoreEnv>()?;
     m.add_class::<vector::CoreVecEnv>()?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(remote::resolve_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(remote::open_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(remote::compute_run, m)?)?;
+    m.add_function(wrap_pyfunction!(remote::store_run, m)?)?;
+    m.add_function(wrap_pyfunction!(remote::close_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(remote::open_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(remote::write_sweep_report, m)?)?;
+    m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<agent::CoreAgent>()?;
     m.add_class::<env_agent::CoreEnvAgent>()?;
     m.add_function(wrap_pyfunction!(agent::presets, m)?)?;

@@ -64,6 +64,8 @@ def test_a_config_file_with_overrides_from_the_call(tmp_path):
         ({**SMALL, "runs": "many"}, ValueError, "key `runs`"),
         ({**SMALL, "runs": 0}, ValueError, "runs"),
         (3, TypeError, "config must be a path or a dict"),
+        ({**SMALL, "sweep": {"algorithm": {"sarsa": {"lambda": [0.1, 0.5]}}}}, ValueError, "is a sweep"),
+        ({**SMALL, "sweep": {"algorithm": {"sarsa": {"lambda": 0.1}}}}, ValueError, "expected a list of values"),
     ],
 )
 def test_bad_configs_raise_clear_errors(tmp_path, config, error, message):

@@ -5,11 +5,13 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use pamdp_experiment::figures::{MethodCurves, PlotMetric, draw_metric};
+use pamdp_experiment::sweep::point_dirs;
 
 /// Options of `pamdp plot`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Results directories (of one domain), one line each.
+    /// Results directories (of one domain), one line each; a sweep's directory stands for its
+    /// points.
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
     /// What to draw.
@@ -58,7 +60,17 @@ impl Metric {
 
 /// Draws the figure and prints the files written.
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let curves: Vec<MethodCurves> = args.dirs.iter().map(|d| MethodCurves::load(d)).collect::<Result<_, _>>()?;
+    let mut dirs = Vec::with_capacity(args.dirs.len());
+    for dir in &args.dirs {
+        match point_dirs(dir)? {
+            Some(points) if points.is_empty() => {
+                anyhow::bail!("{}: a sweep none of whose points has run", dir.display())
+            }
+            Some(points) => dirs.extend(points),
+            None => dirs.push(dir.clone()),
+        }
+    }
+    let curves: Vec<MethodCurves> = dirs.iter().map(|d| MethodCurves::load(d)).collect::<Result<_, _>>()?;
     let stem = args.out.clone().unwrap_or_else(|| args.dirs[0].join(args.metric.name()));
     for file in draw_metric(&curves, args.metric.plot_metric(), &stem, args.title.as_deref())? {
         println!("{}", file.display());

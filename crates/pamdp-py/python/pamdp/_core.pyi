@@ -12,6 +12,7 @@ from pamdp.envs import DomainName, VariantName
 
 __all__ = [
     "HARD_MOVE_ACTUATORS",
+    "VERSION",
     "AgentFileError",
     "CoreAgent",
     "CoreEnv",
@@ -21,12 +22,22 @@ __all__ = [
     "ReplayMismatch",
     "ResetNeeded",
     "TrainingError",
+    "close_experiment",
+    "compute_run",
+    "open_experiment",
+    "open_sweep",
     "presets",
+    "resolve_experiment",
     "run_experiment",
+    "store_run",
+    "write_sweep_report",
 ]
 
 HARD_MOVE_ACTUATORS: Final[int]
 """Hard Move's default number of actuators."""
+
+VERSION: Final[str]
+"""The version of the Rust core (every Ray worker must run the same)."""
 
 class Error(Exception):
     """The base class of pamdp's own errors (bad input raises ValueError or TypeError instead)."""
@@ -129,6 +140,42 @@ def run_experiment(
     progress: bool = False,
 ) -> dict[str, Any]:
     """Runs an experiment config (a TOML path if ``from_file``, else JSON text); see ``pamdp.run_experiment``."""
+
+def resolve_experiment(
+    config: str, *, from_file: bool, runs: int | None = None, episodes: int | None = None, seed: int | None = None
+) -> dict[str, Any]:
+    """Resolves a config (every point of a sweep): ``name``, ``label``, ``sweep`` and ``experiments``."""
+
+def open_experiment(config: str, dir: str, force: bool, save_agents: bool) -> list[int]:
+    """Opens a results directory for a resolved config; returns the runs still to compute."""
+
+def compute_run(
+    config: str,
+    run: int,
+    save_agents: bool,
+    on_evaluation: Callable[[int, float, float], object] | None = None,
+) -> dict[str, Any]:
+    """Computes one run with the GIL released: ``files``, ``episodes``, ``seconds`` and ``final``."""
+
+def store_run(dir: str, run: int, files: Sequence[tuple[str, bytes]]) -> None:
+    """Stores a run's files (from ``compute_run``) in a results directory, atomically."""
+
+def close_experiment(
+    config: str,
+    dir: str,
+    *,
+    seconds: float,
+    computed: Sequence[int],
+    skipped: Sequence[int],
+    stopped: Sequence[tuple[int, int]] = ...,
+) -> dict[str, Any]:
+    """Writes the summaries and the manifest of a results directory; returns its summary."""
+
+def open_sweep(sweep: str, dir: str, force: bool) -> None:
+    """Makes a directory a resolved sweep's (``sweep.json``)."""
+
+def write_sweep_report(sweep: str, dir: str) -> list[str]:
+    """Writes a sweep's ``sweep.csv``, ``report.md`` and figures; returns the files written."""
 
 def presets() -> list[dict[str, Any]]:
     """Every built-in preset: ``name``, ``description``, ``family``, ``algorithm``, ``domain``,

@@ -45,12 +45,7 @@ def run_experiment(
     or a bad value (naming the key), ``TypeError`` for a config of another type, and
     :class:`pamdp.Error` for results that do not fit (another config's) or a failed run.
     """
-    if isinstance(config, dict):
-        text, from_file = json.dumps(config), False
-    elif isinstance(config, (str, os.PathLike)):
-        text, from_file = os.fspath(config), True
-    else:
-        raise TypeError(f"config must be a path or a dict, got {type(config).__name__}")
+    text, from_file = config_argument(config)
     return _core.run_experiment(
         text,
         from_file=from_file,
@@ -63,3 +58,13 @@ def run_experiment(
         save_agents=save_agents,
         progress=progress,
     )
+
+
+def config_argument(config: str | os.PathLike[str] | dict[str, Any]) -> tuple[str, bool]:
+    """A config argument as the core takes it: ``(path, True)`` for a file, ``(JSON, False)`` for
+    a dict of the config's fields; ``TypeError`` for anything else."""
+    if isinstance(config, dict):
+        return json.dumps(config), False
+    if isinstance(config, (str, os.PathLike)):
+        return os.fspath(config), True
+    raise TypeError(f"config must be a path or a dict, got {type(config).__name__}")

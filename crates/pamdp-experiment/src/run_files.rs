@@ -1,0 +1,132 @@
+//! A run's results as bytes: the files a run writes into a results directory, made where the run
+//! is computed (a worker thread here, or another process or machine) and stored where the
+//! results live. `pamdp run` and the Python package's Ray driver both go through them, so a run
+//! gives the same bytes wherever it was computed.
+
+use std::path::Path;
+
+use pamdp_agents::AgentFileError;
+use pamdp_agents::files::write_atomically;
+use pamdp_agents::records::{write_episodes_to, write_evals_to};
+
+use crate::error::ExperimentError;
+use crate::experiment::{agent_path, episodes_path, evals_path};
+use crate::runner::RunOutput;
+
+/// One file of a run: its path relative to the results directory (with `/` separators) and its
+/// contents.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunFile {
+    /// `runs/run-NNN.csv`, `eval/run-NNN.csv`, `agents/run-NNN.json` or `agents/run-NNN.replay`.
+    pub path: String,
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
+}
+
+/// A run's files in the order they are stored: the saved agent's (if any; its bulk state first),
+/// the training episodes, then the evaluations, whose presence marks the run complete.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunFiles {
+    /// The run's index.
+    pub run: usize,
+    /// The files, in storing order.
+    pub files: Vec<RunFile>,
+}
+
+impl RunFiles {
+    /// The files of run `run`'s output, with its trained agent if `save_agents`.
+    pub fn of(run: usize, output: &RunOutput, save_agents: bool) -> Result<Self, ExperimentError> {
+        let mut files = Vec::with_capacity(4);
+        if save_agents {
+            let path = agent_path(Path::new(""), run);
+            let agent = output.session.to_file().map_err(|e| AgentFileError::malformed(&path, e))?;
+            if let Some(sidecar) = agent.sidecar() {
+                let sidecar_path = pamdp_agents::AgentFile::sidecar_path(&path);
+                files.push(RunFile { path: relative(&sidecar_path), bytes: sidecar.to_vec() });
+            }
+            files.push(RunFile { path: relative(&path), bytes: agent.encode(&path)? });
+        }
+        let csv = |path: &Path, write: &dyn Fn(&mut Vec<u8>) -> std::io::Result<()>| {
+            let mut bytes = Vec::new();
+            write(&mut bytes).map_err(|e| ExperimentError::io(path, e))?;
+            Ok::<_, ExperimentError>(RunFile { path: relative(path), bytes })
+        };
+        files.push(csv(&episodes_path(Path::new(""), run), &|out| write_episodes_to(out, &output.episodes))?);
+        files.push(csv(&evals_path(Path::new(""), run), &|out| write_evals_to(out, &output.evals))?);
+        Ok(Self { run, files })
+    }
+
+    /// Writes the files into the results directory `dir`, each atomically and in order, after
+    /// checking that they are this run's files of a run (files from elsewhere are not trusted to
+    /// name their own paths): at most the agent's two, then the episodes, then the evaluations.
+    pub fn store(&self, dir: &Path) -> Result<(), ExperimentError> {
+        self.check(dir)?;
+        for file in &self.files {
+            let path = dir.join(&file.path);
+            write_atomically(&path, |out| out.write_all(&file.bytes))?;
+        }
+        Ok(())
+    }
+
+    fn check(&self, dir: &Path) -> Result<(), ExperimentError> {
+        let run = self.run;
+        let agent = agent_path(Path::new(""), run);
+        let expected_tail = [relative(&episodes_path(Path::new(""), run)), relative(&evals_path(Path::new(""), run))];
+        let agent_files = [relative(&pamdp_agents::AgentFile::sidecar_path(&agent)), relative(&agent)];
+        let names: Vec<&str> = self.files.iter().map(|f| f.path.as_str()).collect();
+        let split = names.len().saturating_sub(2);
+        let (head, tail) = names.split_at(split);
+        let head_ok = match head {
+            [] => true,
+            [agent] => *agent == agent_files[1],
+            [sidecar, agent] => *sidecar == agent_files[0] && *agent == agent_files[1],
+            _ => false,
+        };
+        if head_ok && tail == expected_tail {
+            return Ok(());
+        }
+        Err(ExperimentError::Mismatch {
+            path: dir.to_path_buf(),
+            message: format!(
+                "not the files of run {run}: got [{}], expected [{}] after the agent's optional [{}]",
+                names.join(", "),
+                expected_tail.join(", "),
+                agent_files.join(", ")
+            ),
+        })
+    }
+}
+
+/// `path` (relative) with `/` separators.
+fn relative(path: &Path) -> String {
+    path.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn files(run: usize, names: &[&str]) -> RunFiles {
+        RunFiles { run, files: names.iter().map(|n| RunFile { path: (*n).to_owned(), bytes: b"x".to_vec() }).collect() }
+    }
+
+    #[test]
+    fn only_a_runs_own_files_are_stored() {
+        let dir = Path::new("d");
+        assert!(files(3, &["runs/run-003.csv", "eval/run-003.csv"]).check(dir).is_ok());
+        assert!(files(3, &["agents/run-003.json", "runs/run-003.csv", "eval/run-003.csv"]).check(dir).is_ok());
+        let with_sidecar = ["agents/run-003.replay", "agents/run-003.json", "runs/run-003.csv", "eval/run-003.csv"];
+        assert!(files(3, &with_sidecar).check(dir).is_ok());
+        for bad in [
+            &["eval/run-003.csv", "runs/run-003.csv"][..],
+            &["runs/run-003.csv"],
+            &["runs/run-004.csv", "eval/run-004.csv"],
+            &["../escape.csv", "runs/run-003.csv", "eval/run-003.csv"],
+            &["agents/run-003.replay", "runs/run-003.csv", "eval/run-003.csv"],
+            &[],
+        ] {
+            let err = files(3, bad).check(dir).unwrap_err().to_string();
+            assert!(err.contains("not the files of run 3"), "{bad:?}: {err}");
+        }
+    }
+}
