@@ -176,7 +176,7 @@ pub struct ResolvedSweep {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Experiment {
     /// A config without `[sweep]`.
-    Single(ResolvedConfig),
+    Single(Box<ResolvedConfig>),
     /// A config with `[sweep]`.
     Sweep(ResolvedSweep),
 }
@@ -200,7 +200,7 @@ impl Experiment {
     /// Resolves a parsed config (every point of a sweep); `path` names it in errors.
     pub fn resolve(mut config: ExperimentConfig, path: &Path, cli: CliOverrides) -> Result<Self, ExperimentError> {
         if config.sweep.is_empty() {
-            return config.resolve(path, cli).map(Self::Single);
+            return config.resolve(path, cli).map(|c| Self::Single(Box::new(c)));
         }
         let err = |message: String| ExperimentError::Config { path: path.to_path_buf(), message };
         let grid = Grid::from_table(&std::mem::take(&mut config.sweep)).map_err(err)?;

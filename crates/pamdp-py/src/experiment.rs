@@ -92,7 +92,7 @@ pub fn run_experiment<'py>(
 
 fn resolve(config: &str, from_file: bool, cli: CliOverrides) -> PyResult<ResolvedConfig> {
     match resolve_any(config, from_file, cli)? {
-        Experiment::Single(config) => Ok(config),
+        Experiment::Single(config) => Ok(*config),
         Experiment::Sweep(sweep) => Err(PyValueError::new_err(format!(
             "experiment config: `{}` is a sweep ([sweep], {} points): run it with `pamdp run` or \
              `pamdp.ray.run_experiment`",
