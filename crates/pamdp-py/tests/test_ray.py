@@ -113,10 +113,15 @@ def running_task_pids() -> list[int]:
     return [int(pid) for pid in found.stdout.split()]
 
 
-def test_an_experiment_on_the_cluster_writes_the_bytes_of_pamdp_run(tmp_path: Path) -> None:
+def test_an_experiment_on_the_cluster_writes_the_bytes_of_pamdp_run(
+    tmp_path: Path, capfd: pytest.CaptureFixture[str]
+) -> None:
     config = write_config(tmp_path)
-    result = pamdp.ray.run_experiment(config, tmp_path / "ray", address=ADDRESS, save_agents=True, progress=False)
+    result = pamdp.ray.run_experiment(config, tmp_path / "ray", address=ADDRESS, save_agents=True)
     assert (result["computed"], result["skipped"], result["runs"]) == ([0, 1, 2, 3], [], 4)
+    progress = capfd.readouterr().err
+    assert "ray-small: 4 of 4 runs to compute, 400 training episodes each" in progress, progress
+    assert "ray-small: 4/4 runs, " in progress and " s elapsed, ETA 0 s" in progress, progress
     assert result["evaluations"]["at_episode"].tolist() == [100, 200, 300, 400]
     local_run(config, tmp_path / "local", save_agents=True)
     assert_same_results(tmp_path / "ray", tmp_path / "local")
@@ -126,7 +131,7 @@ def test_an_experiment_on_the_cluster_writes_the_bytes_of_pamdp_run(tmp_path: Pa
 
 
 def test_a_killed_worker_is_retried_and_the_results_are_the_same(tmp_path: Path) -> None:
-    config = write_config(tmp_path, episodes=60_000, every=20_000)
+    config = write_config(tmp_path, episodes=30_000, every=10_000)
     process = driver(config, tmp_path / "ray")
     pids = wait_for(running_task_pids, 120, "a worker computing a run")
     os.kill(pids[0], signal.SIGKILL)
@@ -138,7 +143,7 @@ def test_a_killed_worker_is_retried_and_the_results_are_the_same(tmp_path: Path)
 
 
 def test_an_interrupted_driver_resumes_to_the_same_results(tmp_path: Path) -> None:
-    config = write_config(tmp_path, episodes=60_000, every=20_000)
+    config = write_config(tmp_path, episodes=30_000, every=10_000)
     out = tmp_path / "ray"
     process = driver(config, out)
     wait_for(lambda: list((out / "eval").glob("run-*.csv")) if (out / "eval").is_dir() else [], 120, "a stored run")

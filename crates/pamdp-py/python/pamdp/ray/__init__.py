@@ -61,7 +61,8 @@ def run_experiment(
     ``config``, ``out``, ``runs``, ``episodes``, ``seed``, ``force`` and ``save_agents`` mean what
     they mean to :func:`pamdp.run_experiment` and ``pamdp run``. ``address`` is the cluster's:
     ``None`` (the one this process is connected to, else a new local one), ``"auto"``,
-    ``"HOST:PORT"`` or ``"ray://HOST:PORT"``; a connection made here is closed at the end.
+    ``"HOST:PORT"`` or ``"ray://HOST:PORT"`` (Ray Client: experiments only, as a sweep's trials
+    store their runs on the driver's node); a connection made here is closed at the end.
     ``progress`` prints runs done / total and the ETA to standard error; ``max_retries`` is how
     often a run (a trial) whose worker died is started again.
 

@@ -27,6 +27,13 @@ class _ProgressCallback(tune.Callback):
         self.progress.run_finished(self.episodes)
 
 
+def client_connected() -> bool:
+    """Whether this process is connected to its cluster through Ray Client (``ray://``)."""
+    from ray.util.client import ray as client
+
+    return bool(client.is_connected())  # type: ignore[no-untyped-call]  # Ray Client is untyped
+
+
 def scheduler_for(scheduler: Any, *, metric: str, episodes: int, every: int) -> Any:
     """The Tune scheduler ``scheduler`` names: ``None`` (FIFO: every trial runs its budget),
     ``"asha"`` (ASHA over the training episodes, rungs from the first evaluation on), or a
@@ -61,6 +68,11 @@ def run_sweep(
     the comparison) and ``points`` (each point's summary, as ``pamdp.run_experiment`` gives)."""
     if metric not in _worker.METRICS:
         raise ValueError(f"metric must be one of {_worker.METRICS}, got {metric!r}")
+    if client_connected():
+        raise ValueError(
+            "a sweep cannot run through Ray Client (ray://): its trials store their runs on the driver's node, "
+            "which a client is not; run the driver on the cluster (address='auto' on the head)"
+        )
     first = resolved["experiments"][0]
     tune_scheduler = scheduler_for(scheduler, metric=metric, episodes=first["episodes"], every=first["evaluate_every"])
     start = time.monotonic()
@@ -75,7 +87,7 @@ def run_sweep(
     total = sum(e["runs"] for e in experiments)
     reporter = Progress(resolved["name"], len(trials), total, first["episodes"], enabled=progress)
     outcomes: dict[tuple[str, int], dict[str, Any]] = {}
-    failures: list[str] = []
+    failures: dict[tuple[str, int], str] = {}
     if trials:
         sink: Any = (
             ray.remote(_worker.ResultSink)
@@ -119,17 +131,18 @@ def run_sweep(
             trial = (result.config or {})["trial"]
             key = (trial["point"], trial["run"])
             if result.error is not None:
-                failures.append(f"point {key[0]} run {key[1]}: {result.error}")
+                failures[key] = f"point {key[0]} run {key[1]}: {result.error}"
             outcomes[key] = dict(result.metrics or {})
         ray.kill(sink)
     reporter.line()
     points: dict[str, Any] = {}
     for e in experiments:
         point = e["point"]
+        # A trial that neither completed nor failed was stopped by the scheduler.
         stopped = [
             (run, int(outcomes.get((point, run), {}).get("at_episode", 0)))
             for run in pending[point]
-            if not outcomes.get((point, run), {}).get("complete", False)
+            if not outcomes.get((point, run), {}).get("complete", False) and (point, run) not in failures
         ]
         seconds = sum(float(outcomes.get((point, run), {}).get("time_total_s", 0.0)) for run in pending[point])
         stopped_runs = {run for run, _ in stopped}
@@ -137,13 +150,13 @@ def run_sweep(
             e["config"],
             dirs[point],
             seconds=seconds if math.isfinite(seconds) else 0.0,
-            computed=[run for run in pending[point] if run not in stopped_runs],
+            computed=[run for run in pending[point] if run not in stopped_runs and (point, run) not in failures],
             skipped=[run for run in range(e["runs"]) if run not in pending[point]],
             stopped=stopped,
         )
     report = _core.write_sweep_report(resolved["sweep"], dir)
     if failures:
-        raise Error(f"{len(failures)} trials of sweep {resolved['name']} failed: " + "; ".join(failures))
+        raise Error(f"{len(failures)} trials of sweep {resolved['name']} failed: " + "; ".join(failures.values()))
     return {
         "name": resolved["name"],
         "dir": dir,
