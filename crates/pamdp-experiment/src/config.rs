@@ -276,7 +276,8 @@ impl ExperimentConfig {
     }
 }
 
-fn config_error(path: &Path, message: String) -> ExperimentError {
+/// A config error on `path`: `message`, without trailing whitespace.
+pub(crate) fn config_error(path: &Path, message: String) -> ExperimentError {
     ExperimentError::Config { path: path.to_path_buf(), message: message.trim_end().to_owned() }
 }
 

@@ -36,23 +36,22 @@ pub struct RunFiles {
 impl RunFiles {
     /// The files of run `run`'s output, with its trained agent if `save_agents`.
     pub fn of(run: usize, output: &RunOutput, save_agents: bool) -> Result<Self, ExperimentError> {
+        let names = RunNames::of(run);
         let mut files = Vec::with_capacity(4);
         if save_agents {
-            let path = agent_path(Path::new(""), run);
-            let agent = output.session.to_file().map_err(|e| AgentFileError::malformed(&path, e))?;
+            let agent = output.session.to_file().map_err(|e| AgentFileError::malformed(&names.agent_path, e))?;
             if let Some(sidecar) = agent.sidecar() {
-                let sidecar_path = pamdp_agents::AgentFile::sidecar_path(&path);
-                files.push(RunFile { path: relative(&sidecar_path), bytes: sidecar.to_vec() });
+                files.push(RunFile { path: names.sidecar, bytes: sidecar.to_vec() });
             }
-            files.push(RunFile { path: relative(&path), bytes: agent.encode(&path)? });
+            files.push(RunFile { path: names.agent, bytes: agent.encode(&names.agent_path)? });
         }
-        let csv = |path: &Path, write: &dyn Fn(&mut Vec<u8>) -> std::io::Result<()>| {
+        let csv = |path: String, write: &dyn Fn(&mut Vec<u8>) -> std::io::Result<()>| {
             let mut bytes = Vec::new();
-            write(&mut bytes).map_err(|e| ExperimentError::io(path, e))?;
-            Ok::<_, ExperimentError>(RunFile { path: relative(path), bytes })
+            write(&mut bytes).map_err(|e| ExperimentError::io(&path, e))?;
+            Ok::<_, ExperimentError>(RunFile { path, bytes })
         };
-        files.push(csv(&episodes_path(Path::new(""), run), &|out| write_episodes_to(out, &output.episodes))?);
-        files.push(csv(&evals_path(Path::new(""), run), &|out| write_evals_to(out, &output.evals))?);
+        files.push(csv(names.episodes, &|out| write_episodes_to(out, &output.episodes))?);
+        files.push(csv(names.evals, &|out| write_evals_to(out, &output.evals))?);
         Ok(Self { run, files })
     }
 
@@ -70,30 +69,53 @@ impl RunFiles {
 
     fn check(&self, dir: &Path) -> Result<(), ExperimentError> {
         let run = self.run;
-        let agent = agent_path(Path::new(""), run);
-        let expected_tail = [relative(&episodes_path(Path::new(""), run)), relative(&evals_path(Path::new(""), run))];
-        let agent_files = [relative(&pamdp_agents::AgentFile::sidecar_path(&agent)), relative(&agent)];
-        let names: Vec<&str> = self.files.iter().map(|f| f.path.as_str()).collect();
-        let split = names.len().saturating_sub(2);
-        let (head, tail) = names.split_at(split);
+        let names = RunNames::of(run);
+        let paths: Vec<&str> = self.files.iter().map(|f| f.path.as_str()).collect();
+        let (head, tail) = paths.split_at(paths.len().saturating_sub(2));
         let head_ok = match head {
             [] => true,
-            [agent] => *agent == agent_files[1],
-            [sidecar, agent] => *sidecar == agent_files[0] && *agent == agent_files[1],
+            [agent] => *agent == names.agent,
+            [sidecar, agent] => *sidecar == names.sidecar && *agent == names.agent,
             _ => false,
         };
-        if head_ok && tail == expected_tail {
+        if head_ok && tail == [names.episodes.as_str(), names.evals.as_str()] {
             return Ok(());
         }
         Err(ExperimentError::Mismatch {
             path: dir.to_path_buf(),
             message: format!(
-                "not the files of run {run}: got [{}], expected [{}] after the agent's optional [{}]",
-                names.join(", "),
-                expected_tail.join(", "),
-                agent_files.join(", ")
+                "not the files of run {run}: got [{}], expected [{}, {}] after the agent's optional [{}, {}]",
+                paths.join(", "),
+                names.episodes,
+                names.evals,
+                names.sidecar,
+                names.agent
             ),
         })
+    }
+}
+
+/// The relative paths of a run's files, as [`RunFile::path`] holds them.
+struct RunNames {
+    /// The saved agent, as a path (it names the file in errors).
+    agent_path: std::path::PathBuf,
+    agent: String,
+    sidecar: String,
+    episodes: String,
+    evals: String,
+}
+
+impl RunNames {
+    fn of(run: usize) -> Self {
+        let root = Path::new("");
+        let agent_path = agent_path(root, run);
+        Self {
+            agent: relative(&agent_path),
+            sidecar: relative(&pamdp_agents::AgentFile::sidecar_path(&agent_path)),
+            episodes: relative(&episodes_path(root, run)),
+            evals: relative(&evals_path(root, run)),
+            agent_path,
+        }
     }
 }
 

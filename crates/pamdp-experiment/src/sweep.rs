@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::config::{CliOverrides, ExperimentConfig, ResolvedConfig};
+use crate::config::{CliOverrides, ExperimentConfig, ResolvedConfig, config_error};
 use crate::error::ExperimentError;
 use crate::experiment::{Progress, RunReport, RunRequest, run_experiments};
 use crate::figures::{MethodCurves, PlotMetric, draw_metric};
@@ -190,10 +190,7 @@ impl Experiment {
 
     /// Parses and resolves a config given as TOML text; `path` names it in errors.
     pub fn from_toml(text: &str, path: &Path, cli: CliOverrides) -> Result<Self, ExperimentError> {
-        let config: ExperimentConfig = toml::from_str(text).map_err(|e| ExperimentError::Config {
-            path: path.to_path_buf(),
-            message: e.to_string().trim_end().into(),
-        })?;
+        let config: ExperimentConfig = toml::from_str(text).map_err(|e| config_error(path, e.to_string()))?;
         Self::resolve(config, path, cli)
     }
 
@@ -202,7 +199,7 @@ impl Experiment {
         if config.sweep.is_empty() {
             return config.resolve(path, cli).map(|c| Self::Single(Box::new(c)));
         }
-        let err = |message: String| ExperimentError::Config { path: path.to_path_buf(), message };
+        let err = |message: String| config_error(path, message);
         let grid = Grid::from_table(&std::mem::take(&mut config.sweep)).map_err(err)?;
         let label = config.label.clone().unwrap_or_else(|| config.name.clone());
         let mut points = Vec::new();

@@ -2,6 +2,8 @@
 //! unsharded run, an interrupted experiment resumes to the same outputs, and results of another
 //! config are never overwritten silently.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -32,17 +34,7 @@ fn request(jobs: usize, shard: Shard) -> RunRequest {
 
 /// Every result file of `dir` (not the manifest, whose times differ), by relative path.
 fn results(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut files = BTreeMap::new();
-    for sub in ["runs", "eval"] {
-        for entry in std::fs::read_dir(dir.join(sub)).unwrap() {
-            let path = entry.unwrap().path();
-            files.insert(path.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
-        }
-    }
-    for file in ["summary.csv", "eval_summary.csv"] {
-        files.insert(PathBuf::from(file), std::fs::read(dir.join(file)).unwrap());
-    }
-    files
+    common::result_files(dir, &["runs", "eval"])
 }
 
 #[test]

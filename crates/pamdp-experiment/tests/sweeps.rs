@@ -3,6 +3,8 @@
 //! `open_experiment`, `RunFiles` and `close_experiment` (the Ray driver's way) holds the bytes
 //! `run_experiment` writes.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -39,20 +41,9 @@ fn request(jobs: usize) -> RunRequest {
     RunRequest { jobs, shard: Shard::ALL, force: false, save_agents: false }
 }
 
-/// Every result file of `dir` but the manifest (whose times differ), by relative path.
+/// Every result file of `dir` (not the manifest, whose times differ), by relative path.
 fn results(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut files = BTreeMap::new();
-    for sub in ["runs", "eval", "agents"] {
-        let Ok(entries) = std::fs::read_dir(dir.join(sub)) else { continue };
-        for entry in entries {
-            let path = entry.unwrap().path();
-            files.insert(path.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
-        }
-    }
-    for file in ["summary.csv", "eval_summary.csv"] {
-        files.insert(PathBuf::from(file), std::fs::read(dir.join(file)).unwrap());
-    }
-    files
+    common::result_files(dir, &["runs", "eval", "agents"])
 }
 
 #[test]

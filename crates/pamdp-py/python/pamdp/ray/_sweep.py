@@ -138,20 +138,21 @@ def run_sweep(
     points: dict[str, Any] = {}
     for e in experiments:
         point = e["point"]
+        runs = {run: outcomes.get((point, run), {}) for run in pending[point]}
         # A trial that neither completed nor failed was stopped by the scheduler.
         stopped = [
-            (run, int(outcomes.get((point, run), {}).get("at_episode", 0)))
-            for run in pending[point]
-            if not outcomes.get((point, run), {}).get("complete", False) and (point, run) not in failures
+            (run, int(o.get("at_episode", 0)))
+            for run, o in runs.items()
+            if not o.get("complete", False) and (point, run) not in failures
         ]
-        seconds = sum(float(outcomes.get((point, run), {}).get("time_total_s", 0.0)) for run in pending[point])
         stopped_runs = {run for run, _ in stopped}
+        seconds = sum(float(o.get("time_total_s", 0.0)) for o in runs.values())
         points[point] = _core.close_experiment(
             e["config"],
             dirs[point],
             seconds=seconds if math.isfinite(seconds) else 0.0,
-            computed=[run for run in pending[point] if run not in stopped_runs and (point, run) not in failures],
-            skipped=[run for run in range(e["runs"]) if run not in pending[point]],
+            computed=[run for run in runs if run not in stopped_runs and (point, run) not in failures],
+            skipped=[run for run in range(e["runs"]) if run not in runs],
             stopped=stopped,
         )
     report = _core.write_sweep_report(resolved["sweep"], dir)
