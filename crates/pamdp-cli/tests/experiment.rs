@@ -193,3 +193,33 @@ fn a_sweep_runs_every_point_plots_them_and_checks_them() {
     let again = ok(&pamdp(&["run", path(&config), "--out", path(&out)]));
     assert!(again.contains("algorithm.sarsa.gamma=0.9: 0 runs computed, 2 already complete"), "{again}");
 }
+
+#[test]
+fn a_second_writer_is_refused_while_the_first_holds_the_directory_and_a_dead_ones_lock_is_gone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("long.toml");
+    std::fs::write(&config, "name = \"long\"\npreset = \"goal-fixed-sarsa-orig\"\nruns = 2\nepisodes = 3000000\n")
+        .unwrap();
+    let out = tmp.path().join("long");
+    let mut first = Command::new(env!("CARGO_BIN_EXE_pamdp"))
+        .args(["run", path(&config), "--out", path(&out), "--jobs", "1"])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while !out.join("manifest.json").is_file() {
+        assert!(std::time::Instant::now() < deadline, "the first run never wrote its manifest");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = pamdp(&["run", path(&config), "--out", path(&out)]);
+    assert!(!second.status.success());
+    let message = text(&second.stderr);
+    assert!(message.contains("another pamdp process is writing this results directory"), "{message}");
+    first.kill().unwrap();
+    first.wait().unwrap();
+    let resumed = Command::new(env!("CARGO_BIN_EXE_pamdp"))
+        .args(["run", path(&config), "--out", path(&out), "--runs", "1", "--episodes", "3000", "--force"])
+        .output()
+        .unwrap();
+    assert!(resumed.status.success(), "the killed process's lock is gone: {}", text(&resumed.stderr));
+}

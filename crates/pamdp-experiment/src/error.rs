@@ -35,6 +35,14 @@ pub enum ExperimentError {
         /// What disagrees.
         message: String,
     },
+    /// Another process is writing the results directory.
+    #[error(
+        "{path}: another pamdp process is writing this results directory; wait for it to finish, or use another --out"
+    )]
+    Locked {
+        /// The directory.
+        path: PathBuf,
+    },
     /// A directory holds no results to summarise or plot.
     #[error("{path}: no results ({message})")]
     NoResults {

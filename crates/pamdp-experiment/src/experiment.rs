@@ -26,6 +26,7 @@ use crate::error::ExperimentError;
 use crate::manifest::{MANIFEST, Manifest};
 use pamdp_agents::records::{Metric, read_episodes, read_evals, run_file_name};
 
+use crate::dir_lock::DirLock;
 use crate::manifest::StoppedRun;
 use crate::run_files::RunFiles;
 
@@ -244,6 +245,8 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 
 /// An experiment whose directory is ready and whose pending runs are known.
 struct Prepared<'a> {
+    /// Held while the directory is written.
+    _lock: DirLock,
     config: &'a ResolvedConfig,
     dir: &'a Path,
     manifest: Manifest,
@@ -255,6 +258,7 @@ impl<'a> Prepared<'a> {
     /// Checks (or, with `force`, clears) `dir`, writes the manifest and sorts the shard's runs
     /// into complete and pending.
     fn new(config: &'a ResolvedConfig, dir: &'a Path, request: &RunRequest) -> Result<Self, ExperimentError> {
+        let lock = DirLock::acquire(dir)?;
         let earlier_seconds = prepare(dir, config, request.force)?;
         let mut manifest = Manifest::new(config, (request.shard != Shard::ALL).then_some(request.shard));
         manifest.wall_seconds = earlier_seconds;
@@ -264,7 +268,7 @@ impl<'a> Prepared<'a> {
             let agents = dir.join("agents");
             std::fs::create_dir_all(&agents).map_err(|e| ExperimentError::io(agents, e))?;
         }
-        Ok(Self { config, dir, manifest, skipped, pending })
+        Ok(Self { _lock: lock, config, dir, manifest, skipped, pending })
     }
 
     /// Writes the finished manifest, `seconds` more wall time spent on the experiment, whose

@@ -12,6 +12,7 @@ pub mod checkpoint;
 pub mod config;
 pub mod deep;
 pub mod deep_report;
+pub mod dir_lock;
 mod error;
 pub mod experiment;
 pub mod figures;
