@@ -473,6 +473,7 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport,
             });
         }
     }
+    let _lock = DirLock::acquire(out)?;
     prepare(out, &config, force)?;
     let mut manifest = Manifest::new(&config, None);
     for dir in shards {
