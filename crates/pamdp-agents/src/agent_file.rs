@@ -28,7 +28,7 @@ use pamdp_domains::{Domain, Variant};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::files::{FileError, write_atomically};
+use crate::files::{FileError, MAX_AGENT_BYTES, read_limited, read_text_limited, write_atomically};
 use crate::preset::AgentPreset;
 
 /// The value of the `format` field of every agent file.
@@ -221,7 +221,8 @@ impl AgentFile {
 
     fn read_sidecar(reference: &SidecarRef, path: &Path) -> Result<Vec<u8>, AgentFileError> {
         let file = Self::sidecar_path(path);
-        let bytes = std::fs::read(&file).map_err(|cause| FileError::new(&file, cause))?;
+        // Never more than the agent file says it has: a larger file is refused unread.
+        let bytes = read_limited(&file, reference.bytes).map_err(|cause| FileError::new(&file, cause))?;
         let checksum = format!("{:016x}", fnv1a64(&bytes));
         if bytes.len() as u64 != reference.bytes || checksum != reference.fnv1a64 {
             return Err(AgentFileError::malformed(
@@ -242,7 +243,7 @@ impl AgentFile {
     /// has the fields of its version. Whether its contents fit together is checked when a session
     /// is built from it.
     pub fn load(path: &Path) -> Result<Self, AgentFileError> {
-        let text = std::fs::read_to_string(path).map_err(|cause| FileError::new(path, cause))?;
+        let text = read_text_limited(path, MAX_AGENT_BYTES).map_err(|cause| FileError::new(path, cause))?;
         let value: Value = serde_json::from_str(&text).map_err(|e| AgentFileError::malformed(path, e))?;
         Self::from_json(value, path)
     }

@@ -5,12 +5,11 @@
 //! fields or without its line ending (a file cut off), or an unparsable field is a
 //! [`CsvError::Format`] naming the file, the line and the column.
 
-use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-use crate::files::FileError;
+use crate::files::{FileError, MAX_TABLE_BYTES, read_limited};
 
 /// A CSV file that could not be read, or is malformed.
 #[derive(Debug, thiserror::Error)]
@@ -110,7 +109,7 @@ pub fn read_table<const N: usize, T, E: From<CsvError>>(
     header: &[&str; N],
     parse_row: impl FnMut(&Fields<'_, N>) -> Result<T, E>,
 ) -> Result<Vec<T>, E> {
-    let bytes = fs::read(path).map_err(|e| CsvError::File(FileError::new(path, e)))?;
+    let bytes = read_limited(path, MAX_TABLE_BYTES).map_err(|e| CsvError::File(FileError::new(path, e)))?;
     parse_table(&bytes, path, header, parse_row)
 }
 

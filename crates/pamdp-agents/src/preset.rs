@@ -112,8 +112,10 @@ impl AgentPreset {
         self.family.check_budget(&self.definition, episodes)
     }
 
-    /// A learner at the start of its schedule, exploring with a generator seeded by `seed`.
+    /// A learner at the start of its schedule, exploring with a generator seeded by `seed`. The
+    /// preset is validated first, so that nothing is allocated for values beyond the limits.
     pub fn learner(&self, seed: u64) -> Result<Box<dyn Learner>, PresetError> {
+        self.validate()?;
         self.family.build(&self.definition, seed)
     }
 

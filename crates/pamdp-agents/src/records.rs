@@ -10,7 +10,7 @@ use pamdp_domains::Domain;
 use serde::{Deserialize, Serialize};
 
 use crate::csv_table::{CsvError, Fields, parse_table, write_header, write_optional};
-use crate::files::{FileError, write_atomically};
+use crate::files::{FileError, MAX_TABLE_BYTES, read_limited, write_atomically};
 use crate::registry;
 
 /// Which per-episode metric the paper plots for a domain.
@@ -156,7 +156,7 @@ fn write_episode_row(out: &mut dyn Write, row: &EpisodeRow) -> io::Result<()> {
 
 /// Reads a runs file: episodes must be numbered 0, 1, 2, … and phases must be known.
 pub fn read_episodes(path: &Path) -> Result<Vec<EpisodeRow>, CsvError> {
-    let bytes = std::fs::read(path).map_err(|e| FileError::new(path, e))?;
+    let bytes = read_limited(path, MAX_TABLE_BYTES).map_err(|e| FileError::new(path, e))?;
     parse_episodes(&bytes, path)
 }
 
@@ -203,7 +203,7 @@ pub fn write_evals_to(out: &mut dyn Write, rows: &[EvalRow]) -> io::Result<()> {
 
 /// Reads an evaluations file.
 pub fn read_evals(path: &Path) -> Result<Vec<EvalRow>, CsvError> {
-    let bytes = std::fs::read(path).map_err(|e| FileError::new(path, e))?;
+    let bytes = read_limited(path, MAX_TABLE_BYTES).map_err(|e| FileError::new(path, e))?;
     parse_evals(&bytes, path)
 }
 

@@ -42,6 +42,9 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Output piped into a program that stops reading (`pamdp presets | head`) ends the process
+    // quietly, as for any Unix tool, instead of a panic on the failed write.
+    sigpipe::reset();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => cmd::demo::run(&args),

@@ -223,3 +223,35 @@ fn a_missing_file_is_named_once_with_its_reason() {
         assert!(stderr.starts_with("error: /nonexistent/"), "{stderr}");
     }
 }
+
+/// Output into a pipe whose reader has gone (`pamdp presets | head -1`) ends the process as
+/// SIGPIPE ends any Unix tool: no panic, no backtrace (it did panic before).
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pamdp"))
+        .args(["presets"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.signal(), Some(13), "{:?}", out.status);
+    assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
+}
+
+/// A replay file with a line longer than the 64 MiB limit is refused with the line's number,
+/// before the line is buffered whole.
+#[test]
+fn a_replay_line_beyond_the_limit_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("long.jsonl");
+    let file = std::fs::File::create(&path).unwrap();
+    file.set_len((64 << 20) + 10).unwrap();
+    let out = pamdp(&["replay", path.to_str().unwrap(), "--check"]);
+    assert!(!out.status.success());
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("cannot read line 1") && stderr.contains("longer than 67108864 bytes"), "{stderr}");
+}

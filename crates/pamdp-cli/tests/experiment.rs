@@ -67,7 +67,7 @@ fn config_errors_name_the_file_the_key_and_the_problem() {
         ("name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nrusn = 2\n", "unknown field `rusn`"),
         ("name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nruns = \"two\"\n", "runs"),
         ("name = \"x\"\npreset = \"goal-qpamdp9\"\nruns = 2\n", "unknown preset `goal-qpamdp9`"),
-        ("name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nruns = 0\n", "key `runs`: must be at least 1"),
+        ("name = \"x\"\npreset = \"goal-qpamdp1-orig\"\nruns = 0\n", "key `runs`: must be from 1 to 100000"),
     ] {
         std::fs::write(&file, body).unwrap();
         for command in ["check-config", "run"] {

@@ -92,6 +92,20 @@ pub enum ActionError {
         /// The offending value.
         value: f64,
     },
+    /// A parameter is beyond the environment's limit ([`crate::ParamActionSpace::param_limit`]).
+    #[error("parameter {param} of action {index} ({name}) is {value:e}, beyond this environment's limit of ±{limit:e}")]
+    ParamTooLarge {
+        /// The action index.
+        index: usize,
+        /// The action's name.
+        name: String,
+        /// The position of the parameter in the action's vector.
+        param: usize,
+        /// The offending value.
+        value: f64,
+        /// The limit.
+        limit: f64,
+    },
 }
 
 /// The message of an action index that is not one of a space's `count` actions: also for
@@ -153,7 +167,7 @@ pub enum EnvError {
         got: usize,
     },
     /// A raw state value given to `reset_to` is not acceptable.
-    #[error("invalid {domain} state: {field} = {value} ({reason})")]
+    #[error("invalid {domain} state: {field} = {value:?} ({reason})")]
     InvalidState {
         /// The domain's name.
         domain: &'static str,

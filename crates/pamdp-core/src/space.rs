@@ -110,6 +110,8 @@ pub struct ActionSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamActionSpace {
     actions: Vec<ActionSpec>,
+    /// The largest parameter magnitude a step accepts (`None`: any finite value).
+    param_limit: Option<f64>,
 }
 
 impl ParamActionSpace {
@@ -125,7 +127,21 @@ impl ParamActionSpace {
                 return Err(SpaceError::UnboundedParams { action, name: spec.name.clone(), index });
             }
         }
-        Ok(Self { actions })
+        Ok(Self { actions, param_limit: None })
+    }
+
+    /// This space with steps refusing parameters beyond ±`limit` ([`ActionError::ParamTooLarge`]):
+    /// for environments whose reference does not clip its parameters, so that a finite but
+    /// huge one would overflow the state to infinity or NaN.
+    pub fn with_param_limit(mut self, limit: f64) -> Self {
+        self.param_limit = Some(limit);
+        self
+    }
+
+    /// The largest parameter magnitude a step accepts, if there is a limit
+    /// ([`ParamActionSpace::with_param_limit`]).
+    pub fn param_limit(&self) -> Option<f64> {
+        self.param_limit
     }
 
     /// The number `k` of discrete actions.
@@ -154,8 +170,8 @@ impl ParamActionSpace {
     }
 
     /// Checks that `action` is well-formed: a known index, the right number of parameters, and
-    /// finite parameters. It need not lie inside the box (environments clip as their variant
-    /// specifies).
+    /// finite parameters (within the [`ParamActionSpace::param_limit`], if any). It need not lie
+    /// inside the box (environments clip as their variant specifies).
     pub fn check(&self, action: &ParamAction) -> Result<&ActionSpec, ActionError> {
         let spec = self
             .actions
@@ -171,6 +187,17 @@ impl ParamActionSpace {
         }
         if let Some((param, &value)) = action.params.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(ActionError::NonFiniteParam { index: action.index, name: spec.name.clone(), param, value });
+        }
+        if let Some(limit) = self.param_limit
+            && let Some((param, &value)) = action.params.iter().enumerate().find(|(_, v)| v.abs() > limit)
+        {
+            return Err(ActionError::ParamTooLarge {
+                index: action.index,
+                name: spec.name.clone(),
+                param,
+                value,
+                limit,
+            });
         }
         Ok(spec)
     }

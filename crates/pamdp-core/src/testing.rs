@@ -227,6 +227,11 @@ fn malformed(space: &ParamActionSpace, action: &ParamAction) -> Vec<ParamAction>
             non_finite.params[0] = value;
             bad.push(non_finite);
         }
+        if let Some(limit) = space.param_limit() {
+            let mut too_large = action.clone();
+            too_large.params[0] = -2.0 * limit;
+            bad.push(too_large);
+        }
     }
     bad
 }
@@ -254,7 +259,8 @@ fn twin_episode<E: Env>(
                     Err(EnvError::Action(
                         ActionError::UnknownAction { .. }
                         | ActionError::WrongParamCount { .. }
-                        | ActionError::NonFiniteParam { .. },
+                        | ActionError::NonFiniteParam { .. }
+                        | ActionError::ParamTooLarge { .. },
                     )) => summary.refused_actions += 1,
                     other => {
                         return Err(ContractViolation(format!(

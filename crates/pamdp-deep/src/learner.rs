@@ -168,6 +168,35 @@ fn init_mlp(widths: &[usize], activation: Activation, output: OutputInit, rng: &
     mlp
 }
 
+fn to_value(nets: &SavedNets) -> Result<serde_json::Value, DeepError> {
+    serde_json::to_value(nets).map_err(|e| DeepError::StateMismatch(format!("the networks do not serialise: {e}")))
+}
+
+/// Whether two saved networks (as JSON) have one architecture: the same keys, the same array
+/// lengths, the same strings and integers (kinds, dimensions, offsets); only the real numbers
+/// (weights, moments) and the optimisers' step counters may differ.
+fn same_architecture(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Array(a), Value::Array(b)) => {
+            a.len() == b.len() && a.iter().zip(b).all(|(a, b)| same_architecture(a, b))
+        }
+        (Value::Object(a), Value::Object(b)) => {
+            a.len() == b.len()
+                && a.iter().all(|(key, a)| {
+                    b.get(key).is_some_and(|b| match key.as_str() {
+                        "step" => a.is_u64() && b.is_u64(),
+                        _ => same_architecture(a, b),
+                    })
+                })
+        }
+        (Value::Number(a), Value::Number(b)) if a.is_f64() || b.is_f64() => a.is_f64() && b.is_f64(),
+        (Value::Number(_), Value::Number(_)) => a == b,
+        (Value::String(_), Value::String(_)) | (Value::Bool(_), Value::Bool(_)) | (Value::Null, Value::Null) => a == b,
+        _ => false,
+    }
+}
+
 fn widths(input: usize, hidden: &[usize], output: usize) -> Vec<usize> {
     let mut w = vec![input];
     w.extend_from_slice(hidden);
@@ -366,6 +395,14 @@ impl DeepLearner {
         memory: ReplayMemory,
     ) -> Result<DeepLearner, DeepError> {
         check_view(&view)?;
+        // Sizes from a file are checked before anything is sized by them: a freshly built
+        // learner of the preset has the same architecture, or the file is refused.
+        let fresh = Brain::build(&preset, &view, &mut rng_from_seed(0)).saved();
+        if !same_architecture(&to_value(&fresh)?, &to_value(&state.nets)?) {
+            return Err(DeepError::StateMismatch(
+                "the saved networks' sizes (layers, dimensions, offsets, optimiser state) are not the preset's".into(),
+            ));
+        }
         let brain = match (state.nets, &preset.algorithm) {
             (SavedNets::Paddpg(nets), DeepAlgorithm::Paddpg(_)) => Brain::from_paddpg(&preset, nets),
             (SavedNets::Pdqn(nets), a) if a.pdqn().is_some_and(|(arch, _)| arch == nets.q.arch) => {

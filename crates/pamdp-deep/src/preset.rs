@@ -241,21 +241,36 @@ impl OutputInit {
     }
 }
 
+/// The most hidden layers a network may have.
+pub const MAX_HIDDEN_LAYERS: usize = 8;
+/// The widest a hidden layer may be (the references use at most 256).
+pub const MAX_LAYER_WIDTH: usize = 4096;
+/// The largest replay memory, in transitions (the references use at most 10⁶).
+pub const MAX_REPLAY_MEMORY: usize = 10_000_000;
+/// The largest minibatch.
+pub const MAX_BATCH_SIZE: usize = 65_536;
+
 impl Common {
     fn validate(&self) -> Result<(), ParamError> {
         if self.layers.is_empty() || self.layers.contains(&0) {
             return Err(ParamError::new("layers", "needs at least one hidden layer, each at least 1 wide"));
+        }
+        if self.layers.len() > MAX_HIDDEN_LAYERS || self.layers.iter().any(|&w| w > MAX_LAYER_WIDTH) {
+            return Err(ParamError::new(
+                "layers",
+                format!("at most {MAX_HIDDEN_LAYERS} hidden layers, each at most {MAX_LAYER_WIDTH} wide"),
+            ));
         }
         if let Activation::LeakyRelu { slope } = self.activation
             && !(slope.is_finite() && slope > 0.0)
         {
             return Err(ParamError::new("activation.slope", "must be positive"));
         }
-        if self.batch_size == 0 {
-            return Err(ParamError::new("batch_size", "must be at least 1"));
+        if !(1..=MAX_BATCH_SIZE).contains(&self.batch_size) {
+            return Err(ParamError::new("batch_size", format!("must be from 1 to {MAX_BATCH_SIZE}")));
         }
-        if self.replay_memory_size == 0 {
-            return Err(ParamError::new("replay_memory_size", "must be at least 1"));
+        if !(1..=MAX_REPLAY_MEMORY).contains(&self.replay_memory_size) {
+            return Err(ParamError::new("replay_memory_size", format!("must be from 1 to {MAX_REPLAY_MEMORY}")));
         }
         unit(self.gamma, "gamma")?;
         let e = &self.exploration;

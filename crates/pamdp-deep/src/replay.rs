@@ -37,6 +37,10 @@ use crate::explore::Draws;
 pub const REPLAY_MAGIC: [u8; 8] = *b"PAMDPRPL";
 /// The file format version this code writes and reads.
 pub const REPLAY_FORMAT_VERSION: u32 = 1;
+/// The most numbers (f32) a replay memory file may describe: capacity × (2·state dim + action
+/// width + 2), 2³⁰ (4 GiB). The largest memory a preset allows with the references' small
+/// observations stays well below it.
+pub const MAX_FILE_NUMBERS: usize = 1 << 30;
 
 /// A replay memory or batch used with inputs that do not fit it.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -443,7 +447,9 @@ impl ReplayMemory {
     /// [`ReplayFileError::Truncated`] naming the section the file ends in,
     /// [`ReplayFileError::BadMagic`], [`ReplayFileError::UnsupportedVersion`],
     /// [`ReplayFileError::HeaderChecksum`], [`ReplayFileError::BadHeader`],
-    /// [`ReplayFileError::PayloadChecksum`] or [`ReplayFileError::Io`].
+    /// [`ReplayFileError::PayloadChecksum`] or [`ReplayFileError::Io`]. A header describing more
+    /// than [`MAX_FILE_NUMBERS`] stored numbers is refused (`BadHeader`) before anything is
+    /// allocated.
     pub fn read_from(r: &mut impl Read) -> Result<Self, ReplayFileError> {
         let mut header = [0u8; HEADER_BYTES];
         read_exact(r, &mut header[..8], "magic")?;
@@ -480,6 +486,16 @@ impl ReplayMemory {
         }
         if next >= capacity || (len < capacity && next != len) {
             return Err(bad(format!("write position {next} is impossible with fill {len} and capacity {capacity}")));
+        }
+        let numbers = state_dim
+            .checked_mul(2)
+            .and_then(|n| n.checked_add(action_width)?.checked_add(2)?.checked_mul(capacity))
+            .filter(|&n| n <= MAX_FILE_NUMBERS);
+        if numbers.is_none() {
+            return Err(bad(format!(
+                "capacity {capacity} with state dim {state_dim} and action width {action_width} would hold more than \
+                 {MAX_FILE_NUMBERS} numbers"
+            )));
         }
         let mut memory = Self::new(capacity, state_dim, action_width).map_err(|e| bad(e.to_string()))?;
         memory.len = len;
@@ -865,9 +881,19 @@ mod tests {
         file[field(4)].copy_from_slice(&3u64.to_le_bytes());
         reseal_header(&mut file);
         assert!(matches!(read(&file), Err(ReplayFileError::BadHeader { .. })), "a partial fill writes at its end");
-        let mut file = partial;
+        let mut file = partial.clone();
         file[field(0)].copy_from_slice(&u64::MAX.to_le_bytes());
         reseal_header(&mut file);
         assert!(matches!(read(&file), Err(ReplayFileError::BadHeader { .. })), "an impossible size");
+        // A capacity of 2^40 with nothing stored would allocate terabytes: refused from the header.
+        let mut file = bytes(&filled(4, 0));
+        file[field(2)].copy_from_slice(&(1u64 << 40).to_le_bytes());
+        reseal_header(&mut file);
+        match read(&file) {
+            Err(ReplayFileError::BadHeader { reason }) => {
+                assert!(reason.contains("more than 1073741824 numbers"), "{reason}")
+            }
+            other => panic!("a huge capacity: {other:?}"),
+        }
     }
 }

@@ -24,9 +24,11 @@ pub mod platform;
 mod recorder;
 pub mod replay;
 mod spec;
+mod state_values;
 mod variant;
 mod vec2;
 
 pub use spec::{BoxedEnv, EnvSpec, HARD_MOVE_ACTUATORS, NoiseSource, PLATFORM_MAX_STEPS};
+pub use state_values::{MAX_STATE_MAGNITUDE, check_state_values};
 pub use variant::{Domain, UnknownName, Variant};
 pub use vec2::Vec2;

@@ -20,6 +20,8 @@ use std::f64::consts::PI;
 
 use pamdp_core::{BoxSpace, Env, EnvError, Noise, NoiseState, Outcome, ParamAction, ParamActionSpace, Step};
 
+use crate::state_values::check_state_values;
+
 /// Which of gym-hybrid's two agents moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Kinematics {
@@ -97,7 +99,7 @@ impl MovingState {
         [self.x, self.y, self.speed, self.theta, self.phi, self.target_x, self.target_y, f64::from(self.step)]
     }
 
-    /// A state from its raw values, checked: finite values, a non-negative speed, a
+    /// A state from its raw values, checked: finite values within ±1e6, a non-negative speed, a
     /// non-negative whole step count of at most 200.
     pub fn from_raw(domain: &'static str, raw: &[f64]) -> Result<Self, EnvError> {
         if raw.len() != STATE_DIM {
@@ -105,9 +107,7 @@ impl MovingState {
         }
         const FIELDS: [&str; STATE_DIM] = ["x", "y", "speed", "theta", "phi", "target_x", "target_y", "step"];
         let invalid = |i: usize, reason| EnvError::InvalidState { domain, field: FIELDS[i], value: raw[i], reason };
-        if let Some(i) = raw.iter().position(|v| !v.is_finite()) {
-            return Err(invalid(i, "must be finite"));
-        }
+        check_state_values(domain, &FIELDS, raw)?;
         if raw[2] < 0.0 {
             return Err(invalid(2, "must not be negative"));
         }

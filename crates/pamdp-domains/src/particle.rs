@@ -9,6 +9,8 @@
 
 use pamdp_core::{BoxSpace, Env, EnvError, Noise, NoiseState, Outcome, ParamAction, ParamActionSpace, Step};
 
+use crate::state_values::check_state_values;
+
 /// The time step.
 const DT: f64 = 0.1;
 /// What is left of the velocity after one step's damping (1 − 0.25).
@@ -18,6 +20,12 @@ const MASS: f64 = 1.0;
 /// The squared distance within which the agent is at the landmark: `0.2**2` as the reference
 /// computes it (0.04000000000000001).
 pub const REACH2: f64 = 0.2 * 0.2;
+
+/// The largest parameter magnitude a step accepts. The references do not clip: Hard Move's force
+/// grows with the parameter and Catch Point's angle `x·π` overflows near 5.7e307, so a finite but
+/// huge parameter would turn the state, the reward or the observation into infinities or NaN.
+/// Within ±1e6 every value of an episode stays finite (HyAR's agents give parameters in [-1, 1]).
+pub const PARAM_LIMIT: f64 = 1e6;
 
 /// The length of the observation.
 pub const OBS_DIM: usize = 4;
@@ -111,7 +119,7 @@ impl<T: ParticleTask, N: Noise> ParticleEnv<T, N> {
     pub fn new(task: T, noise: N) -> Self {
         let inf = f64::INFINITY;
         let observation_space = BoxSpace::new(vec![-inf; OBS_DIM], vec![inf; OBS_DIM]).expect("valid bounds");
-        let action_space = task.action_space();
+        let action_space = task.action_space().with_param_limit(PARAM_LIMIT);
         let particle = Particle { pos: [0.0; 2], vel: [0.0; 2], landmark: [0.0; 2] };
         let mut env = Self {
             task,
@@ -142,7 +150,7 @@ impl<T: ParticleTask, N: Noise> ParticleEnv<T, N> {
     }
 
     /// Starts an episode from the raw state `[p_x, p_y, v_x, v_y, L_x, L_y, task values…]` (no
-    /// draws); fails, changing nothing, if it has the wrong length or a value is not finite or
+    /// draws); fails, changing nothing, if it has the wrong length or a value is not finite (or beyond ±1e6) or
     /// not acceptable to the task.
     pub fn reset_to(&mut self, raw: &[f64]) -> Result<&[f64], EnvError> {
         let domain = self.task.name();
@@ -150,9 +158,7 @@ impl<T: ParticleTask, N: Noise> ParticleEnv<T, N> {
             return Err(EnvError::StateLength { domain, expected: self.state_dim(), got: raw.len() });
         }
         const FIELDS: [&str; 6] = ["agent_x", "agent_y", "velocity_x", "velocity_y", "landmark_x", "landmark_y"];
-        if let Some(i) = raw[..6].iter().position(|v| !v.is_finite()) {
-            return Err(EnvError::InvalidState { domain, field: FIELDS[i], value: raw[i], reason: "must be finite" });
-        }
+        check_state_values(domain, &FIELDS, &raw[..6])?;
         self.task.set_extra_state(domain, &raw[6..])?;
         self.particle = Particle { pos: [raw[0], raw[1]], vel: [raw[2], raw[3]], landmark: [raw[4], raw[5]] };
         self.start();

@@ -129,3 +129,30 @@ fn replay_noise_that_does_not_fit_is_reported_and_ends_the_episode() {
     let err = env.step(&run).unwrap_err();
     assert!(err.to_string().contains("left over at the end of step 0: 40 of 41"), "{err}");
 }
+
+/// The fuzz target `env_step` found Catch Point's reward NaN for a parameter of -1e308 (its
+/// angle `x·π` overflows) and Goal's observation -inf from a state value of -1e308: the particle
+/// domains refuse parameters beyond ±1e6 and every domain refuses raw states beyond ±1e6.
+#[test]
+fn fuzz_huge_parameters_and_states_are_refused() {
+    for spec in
+        [EnvSpec::new(Domain::CatchPoint, Variant::default()), EnvSpec::new(Domain::HardMove, Variant::default())]
+    {
+        let mut env = spec.live(1);
+        env.reset(Some(1));
+        let before = env.state().to_vec();
+        let err = env.step(&ParamAction::new(0, vec![-1e308])).unwrap_err();
+        assert!(
+            matches!(err, EnvError::Action(ActionError::ParamTooLarge { limit: 1e6, .. })),
+            "{}: {err:?}",
+            spec.domain
+        );
+        assert!(err.to_string().contains("beyond this environment's limit of ±1e6"), "{err}");
+        assert_eq!(env.state(), &before[..], "{}: a refused action changed the state", spec.domain);
+        assert!(env.step(&ParamAction::new(0, vec![1e6])).unwrap().reward.is_finite());
+    }
+    let mut state = vec![0.0; 14];
+    state[12] = -1e308;
+    let err = EnvSpec::new(Domain::Goal, Variant::GymPort).build_at(pamdp_domains::NoiseSource::Zero, &state, 0);
+    assert_eq!(err.err().unwrap().to_string(), "invalid goal state: ball vx = -1e308 (must be within ±1e6)");
+}

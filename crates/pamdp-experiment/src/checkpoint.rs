@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use pamdp_agents::files::write_atomically;
+use pamdp_agents::files::{MAX_AGENT_BYTES, read_text_limited, write_atomically};
 use pamdp_agents::records::{EpisodeRow, EvalRow, parse_episodes, parse_evals, write_episodes_to, write_evals_to};
 use pamdp_agents::{AgentFile, AgentFileError, Session};
 use serde::{Deserialize, Serialize};
@@ -67,7 +67,7 @@ pub fn write(
 
 /// Run `run`'s checkpoint at `path`, if there is one.
 pub fn read(path: &Path, run: usize) -> Result<Option<Checkpoint>, ExperimentError> {
-    let text = match std::fs::read_to_string(path) {
+    let text = match read_text_limited(path, MAX_AGENT_BYTES) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(ExperimentError::io(path, e)),

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use pamdp_agents::files::{MAX_TEXT_BYTES, read_text_limited};
 use pamdp_agents::{AgentPreset, OverrideError};
 use pamdp_domains::{Domain, Variant};
 use serde::{Deserialize, Serialize};
@@ -155,6 +156,9 @@ pub struct CliOverrides {
     pub seed: Option<u64>,
 }
 
+/// The most runs an experiment may have.
+pub const MAX_RUNS: usize = 100_000;
+
 /// A config with everything resolved and checked: the complete preset (overrides applied) and
 /// every default filled in. It is what a results directory records and compares.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -213,7 +217,7 @@ impl ResolvedConfig {
 
     /// Reads, resolves and validates the config file `path`.
     pub fn load(path: &Path, cli: CliOverrides) -> Result<Self, ExperimentError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ExperimentError::io(path, e))?;
+        let text = read_text_limited(path, MAX_TEXT_BYTES).map_err(|e| ExperimentError::io(path, e))?;
         Self::from_toml(&text, path, cli)
     }
 
@@ -247,8 +251,8 @@ impl ExperimentConfig {
             return Err(err(format!("key `variant`: {variant} does not match the preset's {}", env.variant)));
         }
         let runs = cli.runs.unwrap_or(self.runs);
-        if runs == 0 {
-            return Err(err("key `runs`: must be at least 1".into()));
+        if !(1..=MAX_RUNS).contains(&runs) {
+            return Err(err(format!("key `runs`: must be from 1 to {MAX_RUNS}")));
         }
         if self.evaluation.episodes == 0 {
             return Err(err("key `evaluation.episodes`: must be at least 1".into()));
@@ -348,7 +352,9 @@ mod tests {
         let preset = message(&BASE.replace("goal-qpamdp1-orig", "goal-qpamdp7"));
         assert!(preset.contains("key `preset`") && preset.contains("goal-qpamdp7"), "{preset}");
         let zero = message(&BASE.replace("runs = 3", "runs = 0"));
-        assert!(zero.contains("key `runs`"), "{zero}");
+        assert!(zero.contains("key `runs`: must be from 1 to 100000"), "{zero}");
+        let huge = message(&BASE.replace("runs = 3", "runs = 1000000000"));
+        assert!(huge.contains("key `runs`: must be from 1 to 100000"), "{huge}");
         let override_typo = message(&format!("{BASE}[overrides]\nalgorithm.sarsa.lamda = 0.2\n"));
         assert!(
             override_typo.contains("overrides.algorithm.sarsa") && override_typo.contains("lamda"),

@@ -246,7 +246,7 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 /// An experiment whose directory is ready and whose pending runs are known.
 struct Prepared<'a> {
     /// Held while the directory is written.
-    _lock: DirLock,
+    lock: DirLock,
     config: &'a ResolvedConfig,
     dir: &'a Path,
     manifest: Manifest,
@@ -259,16 +259,13 @@ impl<'a> Prepared<'a> {
     /// into complete and pending.
     fn new(config: &'a ResolvedConfig, dir: &'a Path, request: &RunRequest) -> Result<Self, ExperimentError> {
         let lock = DirLock::acquire(dir)?;
-        let earlier_seconds = prepare(dir, config, request.force)?;
-        let mut manifest = Manifest::new(config, (request.shard != Shard::ALL).then_some(request.shard));
-        manifest.wall_seconds = earlier_seconds;
-        manifest.write(dir)?;
+        let manifest = prepare(dir, config, request.force, (request.shard != Shard::ALL).then_some(request.shard))?;
         let (skipped, pending) = request.shard.runs(config.runs).partition(|&run| is_complete_for(dir, run, request));
         if request.save_agents {
             let agents = dir.join("agents");
             std::fs::create_dir_all(&agents).map_err(|e| ExperimentError::io(agents, e))?;
         }
-        Ok(Self { _lock: lock, config, dir, manifest, skipped, pending })
+        Ok(Self { lock, config, dir, manifest, skipped, pending })
     }
 
     /// Writes the finished manifest, `seconds` more wall time spent on the experiment, whose
@@ -298,9 +295,20 @@ pub fn open_experiment(
     dir: &Path,
     force: bool,
     save_agents: bool,
-) -> Result<Vec<usize>, ExperimentError> {
+) -> Result<OpenedExperiment, ExperimentError> {
     let request = RunRequest { jobs: 1, shard: Shard::ALL, force, save_agents };
-    Ok(Prepared::new(config, dir, &request)?.pending)
+    let Prepared { lock, pending, .. } = Prepared::new(config, dir, &request)?;
+    Ok(OpenedExperiment { pending, lock })
+}
+
+/// A results directory [`open_experiment`] opened for runs computed elsewhere.
+#[derive(Debug)]
+pub struct OpenedExperiment {
+    /// The runs still to compute.
+    pub pending: Vec<usize>,
+    /// The directory's lock: no other pamdp process writes the directory until it is dropped,
+    /// after [`close_experiment`].
+    pub lock: DirLock,
 }
 
 /// Finishes a directory [`open_experiment`] opened, once its runs are stored: writes the
@@ -356,9 +364,21 @@ fn compute_run(
 }
 
 /// Checks that `dir` is empty, absent or holds results of `config`; with `force`, clears
-/// results of another config. Creates `dir/runs` and `dir/eval`. Returns the wall time already
-/// spent on the results kept.
-fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, ExperimentError> {
+/// results of another config. Writes the manifest of `config` (with the wall time already spent
+/// on the results kept), then creates `dir/runs` and `dir/eval`, and returns the manifest.
+fn prepare(
+    dir: &Path,
+    config: &ResolvedConfig,
+    force: bool,
+    shard: Option<Shard>,
+) -> Result<Manifest, ExperimentError> {
+    // What an interrupted write of the directory's own files left (never another program's).
+    for file in [MANIFEST, SUMMARY, EVAL_SUMMARY] {
+        let tmp = pamdp_agents::files::tmp_path(&dir.join(file));
+        if tmp.is_file() {
+            std::fs::remove_file(&tmp).map_err(|e| ExperimentError::io(tmp, e))?;
+        }
+    }
     let mismatch = |message: String| ExperimentError::Mismatch { path: dir.to_path_buf(), message };
     let mut earlier_seconds = 0.0;
     match Manifest::read(dir)? {
@@ -375,6 +395,11 @@ fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, Expe
         }
         _ => clear(dir)?,
     }
+    // The manifest first: a directory with anything in it has one, so an interruption at any
+    // later point (a kill, a full disk) leaves a directory that resumes.
+    let mut manifest = Manifest::new(config, shard);
+    manifest.wall_seconds = earlier_seconds;
+    manifest.write(dir)?;
     for sub in ["runs", "eval"] {
         let path = dir.join(sub);
         std::fs::create_dir_all(&path).map_err(|e| ExperimentError::io(&path, e))?;
@@ -386,7 +411,7 @@ fn prepare(dir: &Path, config: &ResolvedConfig, force: bool) -> Result<f64, Expe
             remove_temporary_files(&path)?;
         }
     }
-    Ok(earlier_seconds)
+    Ok(manifest)
 }
 
 /// Removes the `*.tmp` files an interrupted write left in `dir`.
@@ -474,8 +499,8 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool) -> Result<MergeReport,
         }
     }
     let _lock = DirLock::acquire(out)?;
-    prepare(out, &config, force)?;
-    let mut manifest = Manifest::new(&config, None);
+    let mut manifest = prepare(out, &config, force, None)?;
+    manifest.wall_seconds = 0.0;
     for dir in shards {
         manifest.wall_seconds += Manifest::read(dir)?.map_or(0.0, |m| m.wall_seconds);
     }

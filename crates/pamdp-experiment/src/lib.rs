@@ -30,8 +30,8 @@ pub mod sweep;
 pub use config::{CliOverrides, ExperimentConfig, ResolvedConfig};
 pub use error::ExperimentError;
 pub use experiment::{
-    NoProgress, Progress, RunReport, RunRequest, close_experiment, default_jobs, merge, open_experiment,
-    run_experiment, run_experiments,
+    NoProgress, OpenedExperiment, Progress, RunReport, RunRequest, close_experiment, default_jobs, merge,
+    open_experiment, run_experiment, run_experiments,
 };
 pub use shard::Shard;
 pub use sweep::{Experiment, ResolvedSweep, run_sweep};

@@ -10,7 +10,7 @@ use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
 use crate::seeds::RunSeeds;
 use crate::shard::Shard;
-use pamdp_agents::files::write_atomically;
+use pamdp_agents::files::{MAX_TEXT_BYTES, read_text_limited, write_atomically};
 use pamdp_agents::records::Metric;
 
 /// The manifest's file name.
@@ -85,7 +85,7 @@ impl Manifest {
     /// Reads `dir/manifest.json`; `Ok(None)` if there is none.
     pub fn read(dir: &Path) -> Result<Option<Self>, ExperimentError> {
         let path = dir.join(MANIFEST);
-        let text = match std::fs::read_to_string(&path) {
+        let text = match read_text_limited(&path, MAX_TEXT_BYTES) {
             Ok(text) => text,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(ExperimentError::io(path, e)),

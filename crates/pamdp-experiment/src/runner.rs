@@ -14,6 +14,10 @@ use crate::checkpoint::{self, Checkpoint};
 use crate::config::ResolvedConfig;
 use crate::error::ExperimentError;
 
+/// The most episode rows a run reserves room for up front (a million, 56 MB): runs up to it
+/// never reallocate, and a config asking for more episodes than memory holds does not abort.
+const RESERVED_EPISODES: usize = 1 << 20;
+
 /// What one run produced.
 pub struct RunOutput {
     /// One row per training episode.
@@ -79,7 +83,10 @@ pub fn run_one_until(
         Some(resumed) => resumed,
         None => Checkpoint {
             session: Session::new(config.preset.clone(), Seeds::of_run(config.seed, run).seed)?,
-            episodes: Vec::with_capacity(usize::try_from(config.episodes).unwrap_or(0).saturating_add(64)),
+            episodes: Vec::with_capacity(
+                usize::try_from(config.episodes)
+                    .map_or(RESERVED_EPISODES, |n| n.saturating_add(64).min(RESERVED_EPISODES)),
+            ),
             evals: Vec::new(),
         },
     };

@@ -24,7 +24,7 @@ use crate::error::ExperimentError;
 use crate::experiment::{Progress, RunReport, RunRequest, run_experiments};
 use crate::figures::{MethodCurves, PlotMetric, draw_metric};
 use crate::summary::Stats;
-use pamdp_agents::files::write_atomically;
+use pamdp_agents::files::{MAX_TEXT_BYTES, read_text_limited, write_atomically};
 
 /// The file recording a sweep's grid in its directory.
 pub const SWEEP_FILE: &str = "sweep.json";
@@ -184,7 +184,7 @@ pub enum Experiment {
 impl Experiment {
     /// Reads and resolves the config file `path` (every point of a sweep).
     pub fn load(path: &Path, cli: CliOverrides) -> Result<Self, ExperimentError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ExperimentError::io(path, e))?;
+        let text = read_text_limited(path, MAX_TEXT_BYTES).map_err(|e| ExperimentError::io(path, e))?;
         Self::from_toml(&text, path, cli)
     }
 
@@ -450,7 +450,7 @@ fn csv_field(text: &str) -> String {
 
 fn read_sweep_file(dir: &Path) -> Result<Option<SweepFile>, ExperimentError> {
     let path = dir.join(SWEEP_FILE);
-    let text = match std::fs::read_to_string(&path) {
+    let text = match read_text_limited(&path, MAX_TEXT_BYTES) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(ExperimentError::io(path, e)),

@@ -13,8 +13,8 @@ use pamdp_experiment::run_files::RunFiles;
 use pamdp_experiment::runner::run_one;
 use pamdp_experiment::sweep::{SWEEP_CSV, SWEEP_FILE, SWEEP_REPORT, point_dirs};
 use pamdp_experiment::{
-    CliOverrides, Experiment, NoProgress, ResolvedConfig, ResolvedSweep, RunRequest, Shard, close_experiment,
-    open_experiment, run_experiment, run_sweep,
+    CliOverrides, Experiment, ExperimentError, NoProgress, ResolvedConfig, ResolvedSweep, RunRequest, Shard,
+    close_experiment, open_experiment, run_experiment, run_sweep,
 };
 
 const BASE: &str = r#"
@@ -147,13 +147,18 @@ fn runs_computed_elsewhere_and_stored_give_the_bytes_of_a_local_run() {
     let local = tmp.path().join("local");
     run_experiment(&config, &local, &RunRequest { save_agents: true, ..request(2) }, &NoProgress).unwrap();
     let remote = tmp.path().join("remote");
-    assert_eq!(open_experiment(&config, &remote, false, true).unwrap(), [0, 1]);
+    let opened = open_experiment(&config, &remote, false, true).unwrap();
+    assert_eq!(opened.pending, [0, 1]);
+    // While it is open, no other writer gets the directory.
+    let err = run_experiment(&config, &remote, &request(1), &NoProgress).unwrap_err();
+    assert!(matches!(err, ExperimentError::Locked { .. }), "{err}");
+    drop(opened);
     // Run 1 first, as a cluster may finish them, and run 1 again: a retried task stores the same bytes.
     for run in [1, 0, 1] {
         let files = RunFiles::of(run, &run_one(&config, run).unwrap(), true).unwrap();
         files.store(&remote).unwrap();
     }
-    assert_eq!(open_experiment(&config, &remote, false, true).unwrap(), Vec::<usize>::new(), "both complete");
+    assert_eq!(open_experiment(&config, &remote, false, true).unwrap().pending, Vec::<usize>::new(), "both complete");
     let stopped = [StoppedRun { run: 1, at_episode: 100 }];
     assert_eq!(close_experiment(&config, &remote, 1.5, &stopped).unwrap(), 2);
     assert_eq!(results(&remote), results(&local));

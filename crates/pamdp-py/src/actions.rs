@@ -8,10 +8,10 @@
 //! batched `OneOf` layout).
 
 use numpy::ndarray::{Array2, ArrayView1};
-use numpy::{AllowTypeChange, PyArrayDescrMethods, PyArrayLikeDyn, PyUntypedArray, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use numpy::{AllowTypeChange, PyArrayDescrMethods, PyArrayDyn, PyArrayLikeDyn, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyOverflowError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyInt, PyList, PyTuple};
+use pyo3::types::{PyBool, PyComplex, PyInt, PyList, PyTuple};
 
 use pamdp_core::{ParamAction, ParamActionSpace, unknown_action};
 
@@ -76,15 +76,24 @@ fn ndim(value: &Bound<'_, PyAny>) -> usize {
     }
 }
 
-/// An integer action index (a Python or numpy integer, or a 0-d integer array; not a bool).
-fn index(value: &Bound<'_, PyAny>, what: &str) -> PyResult<i64> {
+/// An integer action index (a Python or numpy integer, or a 0-d integer array; not a bool) of
+/// an action space with `count` actions. An integer beyond 64 bits is an unknown action
+/// (`ValueError`), as any other index out of range.
+fn index(value: &Bound<'_, PyAny>, what: &str, count: usize) -> PyResult<i64> {
+    let too_large = |err: &PyErr| {
+        err.is_instance_of::<PyOverflowError>(value.py()).then(|| {
+            let text = value.str().map_or_else(|_| "?".to_owned(), |s| s.to_string());
+            PyValueError::new_err(unknown_action(&text, count))
+        })
+    };
     if value.is_exact_instance_of::<PyInt>() {
-        return value.extract();
+        return value.extract().map_err(|err: PyErr| too_large(&err).unwrap_or(err));
     }
     let is_bool =
         value.is_instance_of::<PyBool>() || value.get_type().name().is_ok_and(|n| n == "bool" || n == "bool_");
     match value.extract::<i64>() {
         Ok(index) if !is_bool => Ok(index),
+        Err(err) if !is_bool && too_large(&err).is_some() => Err(too_large(&err).unwrap_or(err)),
         _ => Err(PyTypeError::new_err(format!("{what} must be an integer, got {}", describe(value)))),
     }
 }
@@ -94,8 +103,10 @@ fn in_copy(py: Python<'_>, copy: usize, err: PyErr) -> PyErr {
     PyErr::from_type(err.get_type(py), format!("environment {copy}: {}", err.value(py)))
 }
 
-/// The action indices of a vector environment: an integer array, or a sequence of integers.
-fn indices(value: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
+/// The action indices of a vector environment of `count` actions: a 1-D integer array, or a
+/// sequence of integers.
+fn indices(value: &Bound<'_, PyAny>, count: usize) -> PyResult<Vec<i64>> {
+    let py = value.py();
     if let Ok(array) = value.cast::<PyUntypedArray>() {
         let kind = array.dtype().kind();
         if kind != b'i' && kind != b'u' {
@@ -104,12 +115,108 @@ fn indices(value: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
                 array.dtype()
             )));
         }
+        if array.ndim() != 1 {
+            return Err(PyValueError::new_err(format!(
+                "the action indices must be a 1-D array, one per environment, got shape {}",
+                shape_text(array.shape())
+            )));
+        }
+        if kind == b'u' {
+            // Unsigned indices above `i64::MAX` must not wrap round to negative ones.
+            let array: PyArrayLikeDyn<'_, u64, AllowTypeChange> = value.extract()?;
+            return array
+                .as_array()
+                .iter()
+                .enumerate()
+                .map(|(i, &raw)| {
+                    i64::try_from(raw).map_err(|_| in_copy(py, i, PyValueError::new_err(unknown_action(&raw, count))))
+                })
+                .collect();
+        }
         let array: PyArrayLikeDyn<'_, i64, AllowTypeChange> = value.extract()?;
         return Ok(array.as_array().iter().copied().collect());
     }
     let items = Sequence::of(value)
         .ok_or_else(|| PyTypeError::new_err(format!("the action indices must be integers, got {}", describe(value))))?;
-    (0..items.len()).map(|i| index(&items.get(i)?, "the action index").map_err(|e| in_copy(value.py(), i, e))).collect()
+    (0..items.len()).map(|i| index(&items.get(i)?, "the action index", count).map_err(|e| in_copy(py, i, e))).collect()
+}
+
+/// Why [`real_array`] refused a value.
+pub enum NotReal {
+    /// An integer too large for a float64 (numpy's `OverflowError`), with numpy's message.
+    TooLarge(String),
+    /// Anything else: numpy's error, or a `TypeError` for complex numbers, records or dates.
+    Other(PyErr),
+}
+
+impl From<PyErr> for NotReal {
+    fn from(err: PyErr) -> Self {
+        NotReal::Other(err)
+    }
+}
+
+impl NotReal {
+    /// The Python exception: a `ValueError` for a number too large, else the error itself.
+    pub fn into_py(self) -> PyErr {
+        match self {
+            NotReal::TooLarge(message) => {
+                PyValueError::new_err(format!("a number is too large for a float64: {message}"))
+            }
+            NotReal::Other(err) => err,
+        }
+    }
+}
+
+/// `value` as a float64 array, if it holds real numbers: numpy's conversion (`numpy.asarray(value,
+/// float64)`), except that complex numbers (whose imaginary part numpy would drop with a mere
+/// warning), structured records and dates are refused with a `TypeError`, and an integer too
+/// large for a float64 is [`NotReal::TooLarge`] rather than numpy's `OverflowError`.
+pub fn real_array<'py>(value: &Bound<'py, PyAny>) -> Result<PyArrayLikeDyn<'py, f64, AllowTypeChange>, NotReal> {
+    if value.cast::<PyArrayDyn<f64>>().is_ok() {
+        return Ok(value.extract()?);
+    }
+    let py = value.py();
+    let discovered;
+    let array = match value.cast::<PyUntypedArray>() {
+        Ok(array) => array,
+        Err(_) => {
+            discovered = numpy::get_array_module(py)?.getattr("asarray")?.call1((value,))?;
+            discovered.cast::<PyUntypedArray>().map_err(|_| PyTypeError::new_err("numpy.asarray gave no array"))?
+        }
+    };
+    let dtype = array.dtype();
+    let refused = match dtype.kind() {
+        b'c' | b'V' | b'M' | b'm' => true,
+        b'O' => has_complex_item(array)?,
+        _ => false,
+    };
+    if refused {
+        return Err(PyTypeError::new_err(format!("expected real numbers, got an array of dtype {dtype}")).into());
+    }
+    array.extract().map_err(|err: PyErr| {
+        if err.is_instance_of::<PyOverflowError>(py) {
+            NotReal::TooLarge(err.value(py).to_string())
+        } else {
+            NotReal::Other(err)
+        }
+    })
+}
+
+/// Whether the object array `array` holds a complex number (a Python or numpy one, or an array
+/// of them), which numpy would turn into a real one by dropping its imaginary part.
+fn has_complex_item(array: &Bound<'_, PyUntypedArray>) -> PyResult<bool> {
+    for item in array.call_method0("ravel")?.try_iter()? {
+        let item = item?;
+        if item.is_instance_of::<PyComplex>() {
+            return Ok(true);
+        }
+        if let Ok(dtype) = item.getattr("dtype")
+            && dtype.getattr("kind").is_ok_and(|kind| kind.eq("c").unwrap_or(false))
+        {
+            return Ok(true);
+        }
+    }
+    Ok(false)
 }
 
 /// `index` as one of `count` actions, or the core's message for an unknown index.
@@ -122,8 +229,14 @@ fn checked(index: i64, count: usize) -> PyResult<usize> {
 
 /// A float64 vector of length `dim` (the parameters of action `a`) from any array-like.
 fn vector(value: &Bound<'_, PyAny>, a: usize, dim: usize, out: &mut Vec<f64>) -> PyResult<()> {
-    let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = value.extract().map_err(|_| {
-        PyTypeError::new_err(format!("the parameters of action {a} must be numbers, got {}", describe(value)))
+    let array = real_array(value).map_err(|err| match err {
+        NotReal::TooLarge(_) => PyValueError::new_err(format!(
+            "the parameters of action {a} hold a number too large for a float64: {}",
+            describe(value)
+        )),
+        NotReal::Other(_) => {
+            PyTypeError::new_err(format!("the parameters of action {a} must be numbers, got {}", describe(value)))
+        }
     })?;
     let view = array.as_array();
     if view.shape() != [dim] {
@@ -143,7 +256,7 @@ pub fn read_action(value: &Bound<'_, PyAny>, space: &ParamActionSpace, action: &
     let pair = Sequence::of_len(value, 2).ok_or_else(|| {
         PyTypeError::new_err(format!("an action is a pair (index, parameters), got {}", describe(value)))
     })?;
-    let a = checked(index(&pair.get(0)?, "the action index")?, space.num_actions())?;
+    let a = checked(index(&pair.get(0)?, "the action index", space.num_actions())?, space.num_actions())?;
     let params = pair.get(1)?;
     let params = match Sequence::of_len(&params, space.num_actions()) {
         Some(per_action) if all_items(&per_action, |p| ndim(p) >= 1)? => per_action.get(a)?,
@@ -192,7 +305,7 @@ pub fn read_batch(value: &Bound<'_, PyAny>, n: usize, space: &ParamActionSpace) 
             describe(value)
         ))
     })?;
-    let indices = indices(&pair.get(0)?)?;
+    let indices = indices(&pair.get(0)?, space.num_actions())?;
     let params = pair.get(1)?;
     let per_action = match Sequence::of_len(&params, space.num_actions()) {
         Some(items) if all_items(&items, |p| ndim(p) == 2)? => Some(items),
@@ -219,7 +332,7 @@ pub fn read_batch(value: &Bound<'_, PyAny>, n: usize, space: &ParamActionSpace) 
 
 /// `value` as a 2-D float64 array; `bad_shape` words the error for another shape.
 fn matrix(value: &Bound<'_, PyAny>, bad_shape: &dyn Fn(&[usize]) -> String) -> PyResult<Array2<f64>> {
-    let array: PyArrayLikeDyn<'_, f64, AllowTypeChange> = value.extract()?;
+    let array = real_array(value).map_err(NotReal::into_py)?;
     let view = array.as_array();
     match *view.shape() {
         [rows, cols] => Ok(Array2::from_shape_fn((rows, cols), |(i, j)| view[[i, j]])),
@@ -241,7 +354,7 @@ fn read_pairs(value: &Bound<'_, PyAny>, n: usize, space: &ParamActionSpace) -> P
                 describe(&item)
             ))
         })?;
-        let raw = index(&pair.get(0)?, "the action index").map_err(|e| in_copy(py, i, e))?;
+        let raw = index(&pair.get(0)?, "the action index", space.num_actions()).map_err(|e| in_copy(py, i, e))?;
         *slot = raw;
         let Some(a) = usize::try_from(raw).ok().filter(|&a| a < space.num_actions()) else {
             continue; // the environment reports the unknown index, naming the copy

@@ -7,15 +7,16 @@
 
 use std::path::PathBuf;
 
-use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods};
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use pamdp_agents::{AgentPreset, Session, registry};
-use pamdp_core::{EpisodeRecord, ObservationError, ParamAction, Weights};
+use pamdp_core::{EpisodeRecord, ObservationError, ParamAction, Weights, check_observation};
 use pamdp_render::{RenderOptions, check_size, record_policy, render_episode};
 
+use crate::actions::{NotReal, real_array};
 use crate::core_env::env_spec;
 use crate::env_agent::is_env_agent_file;
 use crate::errors::{agent_file_error, chain, eval_error, learn_error, preset_error, render_error, value_error};
@@ -353,13 +354,14 @@ pub fn predict_observations<'py>(
     action: &mut ParamAction,
     act: &mut ActFn<'_>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let obs: PyArrayLikeDyn<'py, f64, AllowTypeChange> = obs.extract()?;
+    let obs = real_array(obs).map_err(NotReal::into_py)?;
     let view = obs.as_array();
     match view.ndim() {
         1 => {
             buffer.clear();
             buffer.extend(view.iter().copied());
             act(buffer, action).map_err(value_error)?;
+            check_finite(action).map_err(PyValueError::new_err)?;
             let params = PyArray1::from_slice(py, &action.params);
             Ok((action.index.into_pyobject(py)?.into_any(), params.into_any()))
         }
@@ -371,6 +373,14 @@ pub fn predict_observations<'py>(
                      values"
                 )));
             }
+            // Every row is checked before any is acted on: a refused batch draws nothing from the
+            // sampling stream.
+            for (row, observation) in view.outer_iter().enumerate() {
+                buffer.clear();
+                buffer.extend(observation.iter().copied());
+                check_observation(buffer, need)
+                    .map_err(|e| PyValueError::new_err(format!("observation row {row}: {e}")))?;
+            }
             let mut indices = Vec::with_capacity(rows);
             let mut params = vec![0.0; rows * width];
             buffer.clear();
@@ -378,6 +388,7 @@ pub fn predict_observations<'py>(
             for (row, observation) in view.outer_iter().enumerate() {
                 buffer.iter_mut().zip(observation.iter()).for_each(|(v, o)| *v = *o);
                 act(buffer, action).map_err(|e| PyValueError::new_err(format!("observation row {row}: {e}")))?;
+                check_finite(action).map_err(|e| PyValueError::new_err(format!("observation row {row}: {e}")))?;
                 indices.push(i64::try_from(action.index).unwrap_or(i64::MAX));
                 params[row * width..][..action.params.len()].copy_from_slice(&action.params);
             }
@@ -387,6 +398,20 @@ pub fn predict_observations<'py>(
         n => Err(PyValueError::new_err(format!(
             "an observation is 1-D (obs_dim,) or a 2-D batch (n, obs_dim), got {n} dimensions"
         ))),
+    }
+}
+
+/// Refuses an action whose parameters are not finite: the policy's output for an observation far
+/// outside anything its environment produces (say `1e300`) overflows, and a NaN parameter is no
+/// action any environment takes.
+fn check_finite(action: &ParamAction) -> Result<(), String> {
+    match action.params.iter().position(|p| !p.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(format!(
+            "the policy's parameter {i} of action {} for this observation is {}, not a finite number: the \
+             observation lies too far outside what the agent's environment produces",
+            action.index, action.params[i]
+        )),
     }
 }
 

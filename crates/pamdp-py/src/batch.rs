@@ -112,6 +112,12 @@ pub enum BatchError {
     /// Zero threads were asked for.
     #[error("num_threads must be at least 1")]
     NoThreads,
+    /// More copies were asked for than memory can hold.
+    #[error("cannot allocate {n} environments (num_envs): not enough memory")]
+    TooMany {
+        /// The copies asked for.
+        n: usize,
+    },
 }
 
 /// One call's results, one entry per copy (observations row by row).
@@ -213,13 +219,14 @@ impl BatchSim {
     /// decisions (`None`: only the simulator's own limit), stepped on `threads` threads (1: the
     /// caller's). No episode runs until [`BatchSim::reset`].
     pub fn new(spec: EnvSpec, n: usize, limit: Option<u32>, threads: usize) -> Result<Self, BatchError> {
-        let copies: Vec<Instance> = (0..n)
-            .map(|i| {
-                let env = spec.live(i as u64);
-                let action = ParamAction::new(0, Vec::with_capacity(env.action_space().max_param_dim()));
-                Instance { env, action, steps: 0, ended: false }
-            })
-            .collect();
+        // A number of copies beyond the memory is an error, not an aborted process.
+        let mut copies: Vec<Instance> = Vec::new();
+        copies.try_reserve_exact(n).map_err(|_| BatchError::TooMany { n })?;
+        copies.extend((0..n).map(|i| {
+            let env = spec.live(i as u64);
+            let action = ParamAction::new(0, Vec::with_capacity(env.action_space().max_param_dim()));
+            Instance { env, action, steps: 0, ended: false }
+        }));
         let first = copies.first().map(|c| &c.env);
         let pool = match threads {
             0 => return Err(BatchError::NoThreads),

@@ -505,7 +505,10 @@ impl CoreEnvAgent {
         max_episode_steps: Option<u32>,
         seed: Option<u64>,
     ) -> PyResult<Self> {
-        let text = std::fs::read_to_string(&path).map_err(|e| os_error(&path, &e))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::InvalidData => malformed(&path, e),
+            _ => os_error(&path, &e),
+        })?;
         let value: Value = serde_json::from_str(&text).map_err(|e| malformed(&path, e))?;
         match value.get("format").and_then(Value::as_str) {
             Some(ENV_AGENT_FORMAT) => {}

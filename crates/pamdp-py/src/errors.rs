@@ -80,14 +80,23 @@ pub fn render_error(err: RenderError) -> PyErr {
 /// their `filename`; a file that is not a usable agent file is an [`AgentFileError`].
 pub fn agent_file_error(err: FileError) -> PyErr {
     match err {
+        // Reading a file that is not UTF-8 text fails as an I/O error, but the file is there: it is
+        // just no agent file.
+        FileError::Io(io) if io.cause.kind() == io::ErrorKind::InvalidData => {
+            AgentFileError::new_err(format!("{}: not a valid pamdp agent file: {}", io.path.display(), io.cause))
+        }
         FileError::Io(io) => os_error(&io.path, &io.cause),
         other => AgentFileError::new_err(chain(&other)),
     }
 }
 
-/// An `OSError` (or its subclass for the error number, as Python's own `open` raises) for `path`.
+/// An `OSError` (or its subclass for the error number, as Python's own `open` raises) for `path`;
+/// a path with a NUL byte, which no file can have, is a `ValueError` (as for `open`).
 pub fn os_error(path: &Path, cause: &io::Error) -> PyErr {
     let (path, text) = (path.display().to_string(), cause.to_string());
+    if cause.kind() == io::ErrorKind::InvalidInput && path.contains('\0') {
+        return PyValueError::new_err(format!("embedded null byte in the path {:?}", path));
+    }
     match cause.raw_os_error() {
         Some(code) => {
             let strerror = text.strip_suffix(&format!(" (os error {code})")).unwrap_or(&text).to_owned();

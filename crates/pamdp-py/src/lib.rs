@@ -36,6 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add_function(wrap_pyfunction!(remote::resolve_experiment, m)?)?;
     m.add_function(wrap_pyfunction!(remote::open_experiment, m)?)?;
+    m.add_class::<remote::DirectoryLock>()?;
     m.add_function(wrap_pyfunction!(remote::compute_run, m)?)?;
     m.add_function(wrap_pyfunction!(remote::store_run, m)?)?;
     m.add_function(wrap_pyfunction!(remote::close_experiment, m)?)?;

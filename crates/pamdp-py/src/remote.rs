@@ -10,9 +10,10 @@ use std::sync::Mutex;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList, PyTuple};
 
 use pamdp_agents::records::EvalRow;
+use pamdp_experiment::dir_lock::DirLock;
 use pamdp_experiment::manifest::StoppedRun;
 use pamdp_experiment::run_files::{RunFile, RunFiles};
 use pamdp_experiment::runner::{RunWatch, run_one_until};
@@ -72,10 +73,39 @@ pub fn resolve_experiment<'py>(
 }
 
 /// Opens `dir` for the resolved config `config` (as `pamdp run` does: another config's results
-/// are refused unless `force`) and returns the runs still to compute.
+/// are refused unless `force`) and returns the runs still to compute and the directory's lock,
+/// to hold until the directory is closed.
 #[pyfunction]
-pub fn open_experiment(config: &str, dir: PathBuf, force: bool, save_agents: bool) -> PyResult<Vec<usize>> {
-    open(&from_json(config)?, &dir, force, save_agents).map_err(experiment_error)
+pub fn open_experiment(
+    config: &str,
+    dir: PathBuf,
+    force: bool,
+    save_agents: bool,
+) -> PyResult<(Vec<usize>, DirectoryLock)> {
+    let opened = open(&from_json(config)?, &dir, force, save_agents).map_err(experiment_error)?;
+    Ok((opened.pending, DirectoryLock(Mutex::new(Some(opened.lock)))))
+}
+
+/// The lock on a results directory [`open_experiment`] opened: no other pamdp process writes
+/// the directory while it is held. `release()`, or the end of a `with` block, releases it.
+#[pyclass(module = "pamdp._core")]
+pub struct DirectoryLock(Mutex<Option<DirLock>>);
+
+#[pymethods]
+impl DirectoryLock {
+    /// Releases the lock (again: nothing).
+    fn release(&self) {
+        self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take();
+    }
+
+    fn __enter__(slf: Py<Self>) -> Py<Self> {
+        slf
+    }
+
+    #[pyo3(signature = (*_exception))]
+    fn __exit__(&self, _exception: &Bound<'_, PyTuple>) {
+        self.release();
+    }
 }
 
 /// Tells Python of every greedy evaluation made during training, and carries its answer and

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use flate2::read::GzDecoder;
+use pamdp_agents::files::MAX_TEXT_BYTES;
 use pamdp_core::Tolerance;
 use pamdp_domains::replay::{GoldenCheck, HybridEpisode, compare_hybrid, parse_episode, replay, replay_hybrid};
 use serde_json::Value;
@@ -54,10 +55,33 @@ pub(crate) fn open(path: &Path) -> Result<Box<dyn BufRead>> {
     Ok(Box::new(BufReader::new(reader)))
 }
 
+/// Reads the next line of `input` into `line` (without its line ending), refusing one longer than
+/// [`MAX_TEXT_BYTES`] before it is buffered whole; `false` at the end of the input.
+fn read_line(input: &mut dyn BufRead, line: &mut String) -> std::io::Result<bool> {
+    line.clear();
+    let mut bytes = Vec::new();
+    (&mut *input).take(MAX_TEXT_BYTES + 1).read_until(b'\n', &mut bytes)?;
+    if bytes.len() as u64 > MAX_TEXT_BYTES {
+        let message = format!("the line is longer than {MAX_TEXT_BYTES} bytes");
+        return Err(std::io::Error::new(std::io::ErrorKind::FileTooLarge, message));
+    }
+    if bytes.is_empty() {
+        return Ok(false);
+    }
+    if bytes.last() == Some(&b'\n') {
+        bytes.pop();
+        if bytes.last() == Some(&b'\r') {
+            bytes.pop();
+        }
+    }
+    *line = String::from_utf8(bytes).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+    Ok(true)
+}
+
 /// Replays every episode of the file; see [`Args`].
 pub fn run(args: &Args) -> Result<ExitCode> {
     let name = args.file.display().to_string();
-    let input = open(&args.file)?;
+    let mut input = open(&args.file)?;
     let mut sink: Option<Box<dyn Write>> = match (&args.output, args.check) {
         (Some(path), _) => {
             let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
@@ -70,9 +94,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let hybrid_tol = args.tol.unwrap_or(HYBRID_TOL);
     let mut hybrid: BTreeMap<String, HybridTally> = BTreeMap::new();
     let mut incomplete = 0;
-    for (index, line) in input.lines().enumerate() {
-        let number = index + 1;
-        let line = line.with_context(|| format!("{name}: cannot read line {number}"))?;
+    let mut line = String::new();
+    for number in 1.. {
+        if !read_line(&mut input, &mut line).with_context(|| format!("{name}: cannot read line {number}"))? {
+            break;
+        }
         if line.trim().is_empty() {
             continue;
         }

@@ -1,13 +1,13 @@
 //! `pamdp train`: one training run of a preset (or more of a saved run), its per-episode records
 //! and a summary.
 
-use std::fs;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+use pamdp_agents::files::{MAX_TEXT_BYTES, read_text_limited};
 use pamdp_agents::records::{EpisodeRow, Metric, write_episodes};
 use pamdp_agents::{AgentPreset, Session};
 use pamdp_domains::Domain;
@@ -109,7 +109,8 @@ fn open(args: &Args) -> Result<Session> {
     let preset = match (&args.preset, &args.preset_file) {
         (Some(name), _) => AgentPreset::builtin(name)?,
         (None, Some(path)) => {
-            let text = fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+            let text =
+                read_text_limited(path, MAX_TEXT_BYTES).with_context(|| format!("reading {}", path.display()))?;
             let value: serde_json::Value =
                 serde_json::from_str(&text).with_context(|| format!("{} is not a valid preset", path.display()))?;
             AgentPreset::from_definition(&value).with_context(|| format!("{} is not a valid preset", path.display()))?

@@ -28,4 +28,4 @@ pub use env::{GoalEnv, KICK_TO, SHOOT_GOAL_LEFT, SHOOT_GOAL_RIGHT, goal_action_s
 pub use features::goal_features;
 pub use params::{GoalParams, KickTarget};
 pub use scoring::GoalOutcome;
-pub use state::{Ball, GoalState, MAX_ORIENTATION, Player, STATE_DIM, STATE_FIELDS};
+pub use state::{Ball, GoalState, Player, STATE_DIM, STATE_FIELDS};

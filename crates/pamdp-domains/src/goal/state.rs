@@ -4,15 +4,11 @@ use pamdp_core::EnvError;
 
 use super::constants::{BALL, MAX_TIME, PLAYER};
 use super::physics::Disc;
+use crate::state_values::check_state_values;
 use crate::vec2::Vec2;
 
 /// The number of values of the raw state.
 pub const STATE_DIM: usize = 14;
-
-/// The largest player orientation magnitude `reset_to` accepts. The orientation is never
-/// wrapped (it accumulates); the bound keeps the reference's loop-based angle normalisation
-/// finite for hand-made states.
-pub const MAX_ORIENTATION: f64 = 1e6;
 
 /// The striker or the keeper (the keeper is a player with a fixed policy).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -83,8 +79,9 @@ impl GoalState {
     /// The state with raw values
     /// `[px, py, pvx, pvy, pθ, kx, ky, kvx, kvy, kθ, bx, by, bvx, bvy]` and step counter `time`.
     ///
-    /// Every value must be finite, the player's orientation within ±[`MAX_ORIENTATION`], and
-    /// `time` below [`MAX_TIME`].
+    /// Every value must be finite and within ±[`MAX_STATE_MAGNITUDE`](crate::MAX_STATE_MAGNITUDE) (the player's orientation
+    /// is never wrapped, so the bound also keeps the reference's loop-based angle normalisation
+    /// short), and `time` below [`MAX_TIME`].
     pub fn from_raw(raw: &[f64], time: u32) -> Result<Self, EnvError> {
         let raw: &[f64; STATE_DIM] = raw.try_into().map_err(|_| EnvError::StateLength {
             domain: "goal",
@@ -109,14 +106,7 @@ impl GoalState {
     /// Checks what [`GoalState::from_raw`] requires of a state.
     pub fn validate(&self) -> Result<(), EnvError> {
         let raw = self.to_raw();
-        let invalid =
-            |i: usize, reason| EnvError::InvalidState { domain: "goal", field: STATE_FIELDS[i], value: raw[i], reason };
-        if let Some(i) = raw.iter().position(|v| !v.is_finite()) {
-            return Err(invalid(i, "must be finite"));
-        }
-        if raw[4].abs() > MAX_ORIENTATION {
-            return Err(invalid(4, "must be within ±1e6 radians"));
-        }
+        check_state_values("goal", &STATE_FIELDS, &raw)?;
         if self.time >= MAX_TIME {
             return Err(EnvError::InvalidState {
                 domain: "goal",

@@ -4,6 +4,7 @@ use pamdp_core::EnvError;
 
 use super::constants::{ENEMY_SPEED, PLATFORM_HEIGHT};
 use super::world::PLATFORMS;
+use crate::state_values::check_state_values;
 use crate::vec2::Vec2;
 
 /// The number of values of the raw state.
@@ -63,16 +64,7 @@ impl PlatformState {
 
     /// Checks what [`PlatformState::from_raw`] requires of a state.
     pub fn validate(&self) -> Result<(), EnvError> {
-        let raw = self.to_raw();
-        match raw.iter().position(|v| !v.is_finite()) {
-            Some(i) => Err(EnvError::InvalidState {
-                domain: "platform",
-                field: STATE_FIELDS[i],
-                value: raw[i],
-                reason: "must be finite",
-            }),
-            None => Ok(()),
-        }
+        check_state_values("platform", &STATE_FIELDS, &self.to_raw())
     }
 
     /// The raw 8 values.

@@ -18,6 +18,7 @@ __all__ = [
     "CoreEnv",
     "CoreEnvAgent",
     "CoreVecEnv",
+    "DirectoryLock",
     "Error",
     "ReplayMismatch",
     "ResetNeeded",
@@ -146,8 +147,18 @@ def resolve_experiment(
 ) -> dict[str, Any]:
     """Resolves a config (every point of a sweep): ``name``, ``label``, ``sweep`` and ``experiments``."""
 
-def open_experiment(config: str, dir: str, force: bool, save_agents: bool) -> list[int]:
-    """Opens a results directory for a resolved config; returns the runs still to compute."""
+def open_experiment(config: str, dir: str, force: bool, save_agents: bool) -> tuple[list[int], DirectoryLock]:
+    """Opens a results directory for a resolved config; returns the runs still to compute and the
+    directory's lock, to hold until it is closed."""
+
+@final
+class DirectoryLock:
+    """The lock on a results directory: no other pamdp process writes it while this is held."""
+
+    def release(self) -> None:
+        """Releases the lock."""
+    def __enter__(self) -> Self: ...
+    def __exit__(self, *exception: object) -> None: ...
 
 def compute_run(
     config: str,

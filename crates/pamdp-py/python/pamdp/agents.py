@@ -49,7 +49,7 @@ import numpy as np
 from pamdp import _core
 from pamdp.custom import EnvBridge, is_own_env, param_spaces
 from pamdp.envs import ENV_VARIANTS, DomainName, VariantName
-from pamdp.seeds import check_seed
+from pamdp.seeds import as_integer, check_seed
 
 DEFAULT_ENV = "pamdp/Platform-v0"
 """The environment an agent is for when neither ``env`` nor ``preset`` is given."""
@@ -200,7 +200,7 @@ class BaseAgent:
         """
         if not isinstance(self._core, _core.CoreAgent):
             raise NotImplementedError("render_episode draws pamdp's own domains only, not an environment of your own")
-        return self._core.render_episode(os.fspath(out_dir), check_seed(seed), bool(deterministic), size)
+        return self._core.render_episode(os.fspath(out_dir), check_seed(seed), bool(deterministic), _check_size(size))
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Writes the agent file (JSON: the preset, the learner's complete state — weights, step
@@ -622,12 +622,27 @@ def _qpamdp_k(k: Any) -> str | None:
     )
 
 
-def _check_count(name: str, value: Any) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+def _check_count(name: str, value: Any, limit: int = 2**64) -> int:
+    """``value`` as an ``int`` if it is an integer in ``[0, limit)`` (the core's ``u64`` counts)."""
+    count = as_integer(value)
+    if count is None:
         raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
-    if value < 0:
-        raise ValueError(f"{name} must not be negative, got {value}")
-    return int(value)
+    if count < 0:
+        raise ValueError(f"{name} must not be negative, got {count}")
+    if count >= limit:
+        raise ValueError(f"{name} must be below {limit:_}, got {count}")
+    return count
+
+
+def _check_size(size: Any) -> tuple[int, int] | None:
+    """``size`` as ``(width, height)`` if it is ``None`` or a pair of integers that fit the core's
+    32 bits (the core checks the range it draws)."""
+    if size is None:
+        return None
+    if not isinstance(size, (tuple, list)) or len(size) != 2:
+        raise TypeError(f"size must be None or (width, height), got {size!r}")
+    width, height = (_check_count(name, v, 2**32) for name, v in zip(("width", "height"), size, strict=True))
+    return width, height
 
 
 def _overrides_json(overrides: dict[str, Any]) -> str | None:

@@ -50,7 +50,7 @@ import numpy as np
 from gymnasium import spaces
 
 from pamdp import _core
-from pamdp.seeds import check_seed, draw_seed
+from pamdp.seeds import as_integer, check_seed, draw_seed
 
 DomainName = Literal["goal", "platform", "moving", "sliding", "hard-goal", "catch-point", "hard-move"]
 """A domain: the paper's Robot Soccer Goal or Platform, or a later one (``docs/hybrid-domains.md``)."""
@@ -97,9 +97,29 @@ def check_n_actuators(n_actuators: Any) -> int | None:
     domain); ``TypeError`` otherwise."""
     if n_actuators is None:
         return None
-    if isinstance(n_actuators, (bool, np.bool_)) or not isinstance(n_actuators, (int, np.integer)):
+    count = as_integer(n_actuators)
+    if count is None:
         raise TypeError(f"n_actuators must be an integer, got {type(n_actuators).__name__}")
-    return int(n_actuators)
+    if not -(2**63) <= count < 2**63:
+        # Beyond the core's 64-bit integer: refused here, as the core refuses any other count it
+        # has no Hard Move for.
+        raise ValueError(f"invalid parameter `n_actuators`: must be from 1 to 12, not {count}")
+    return count
+
+
+def real_values(values: Any, name: str) -> np.ndarray:
+    """``values`` as a float64 array, if they are real numbers: ``TypeError`` for complex numbers
+    (whose imaginary part numpy would drop with a mere warning), records, dates and anything numpy
+    cannot read as numbers, ``ValueError`` for an integer too large for a float64."""
+    array = np.asarray(values)
+    if array.dtype.kind in "cVMm" or (
+        array.dtype.kind == "O" and any(isinstance(v, complex) or np.iscomplexobj(v) for v in array.ravel())
+    ):
+        raise TypeError(f"{name} must be real numbers, got an array of dtype {array.dtype}")
+    try:
+        return array.astype(np.float64)
+    except OverflowError as err:
+        raise ValueError(f"{name} holds a number too large for a float64: {err}") from None
 
 
 class PamdpEnv(gym.Env):
@@ -147,9 +167,10 @@ class PamdpEnv(gym.Env):
         """
         if seed is not None:
             seed = check_seed(seed)
-        super().reset(seed=seed)
         if options:
-            raise ValueError(f"reset takes no options, got {sorted(options)}")
+            # Refused before anything is reseeded.
+            raise ValueError(f"reset takes no options, got {_option_names(options)}")
+        super().reset(seed=seed)
         if seed is None and not self._seeded:
             seed = draw_seed(self.np_random)
         self._seeded = self._seeded or seed is not None
@@ -163,8 +184,9 @@ class PamdpEnv(gym.Env):
         :class:`pamdp.ReplayMismatch`. The next :meth:`reset` returns to the seeded stream,
         which the replayed episode does not touch.
         """
-        values = np.asarray(state, dtype=np.float64).reshape(-1).tolist()
-        return self.core.reset_to_state(values, noise), {}
+        values = real_values(state, "state").reshape(-1).tolist()
+        draws = None if noise is None else [real_values(row, f"noise[{i}]").tolist() for i, row in enumerate(noise)]
+        return self.core.reset_to_state(values, draws), {}
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Carries out ``(index, parameters)`` in either action format."""
@@ -195,6 +217,14 @@ class PamdpEnv(gym.Env):
         if self.action_format == "oneof":
             return spaces.OneOf(self._boxes)
         return spaces.Tuple((spaces.Discrete(len(self._boxes)), spaces.Tuple(self._boxes)))
+
+
+def _option_names(options: Any) -> Any:
+    """The names of ``options`` for an error message (their repr where they are no dict)."""
+    try:
+        return sorted(options)
+    except TypeError:
+        return options
 
 
 class GoalEnv(PamdpEnv):

@@ -7,6 +7,7 @@ import os
 from typing import Any
 
 from pamdp import _core
+from pamdp.seeds import as_integer, check_seed
 
 
 def run_experiment(
@@ -50,14 +51,27 @@ def run_experiment(
         text,
         from_file=from_file,
         out=None if out is None else os.fspath(out),
-        runs=runs,
-        episodes=episodes,
-        seed=seed,
-        jobs=jobs,
+        runs=_optional_count("runs", runs),
+        episodes=_optional_count("episodes", episodes),
+        seed=None if seed is None else check_seed(seed),
+        jobs=_optional_count("jobs", jobs),
         force=force,
         save_agents=save_agents,
         progress=progress,
     )
+
+
+def _optional_count(name: str, value: Any) -> int | None:
+    """``value`` as an ``int`` if it is ``None`` or an integer in ``[0, 2**64)``, the core's range
+    (the core says which counts must be positive)."""
+    if value is None:
+        return None
+    count = as_integer(value)
+    if count is None:
+        raise TypeError(f"{name} must be an integer or None, got {type(value).__name__}")
+    if not 0 <= count < 2**64:
+        raise ValueError(f"{name} must lie in [0, 2**64), got {count}")
+    return count
 
 
 def config_argument(config: str | os.PathLike[str] | dict[str, Any]) -> tuple[str, bool]:

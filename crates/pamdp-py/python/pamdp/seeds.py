@@ -11,16 +11,25 @@ SEED_LIMIT = 2**64
 """Seeds lie below this."""
 
 
+def as_integer(value: Any) -> int | None:
+    """``value`` as an ``int`` if it is a Python or numpy integer, else ``None``: not a bool, and
+    not a ``numpy.timedelta64``, which numpy counts among its integers."""
+    if isinstance(value, (bool, np.bool_, np.timedelta64)) or not isinstance(value, (int, np.integer)):
+        return None
+    return int(value)
+
+
 def check_seed(seed: Any, name: str = "seed") -> int:
     """``seed`` as an ``int``, if it is a (numpy) integer in ``[0, SEED_LIMIT)``.
 
     A non-integer raises ``TypeError``, an integer outside the range ``ValueError``.
     """
-    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+    value = as_integer(seed)
+    if value is None:
         raise TypeError(f"{name} must be an integer, got {type(seed).__name__}")
-    if not 0 <= seed < SEED_LIMIT:
-        raise ValueError(f"{name} must lie in [0, 2**64), got {seed}")
-    return int(seed)
+    if not 0 <= value < SEED_LIMIT:
+        raise ValueError(f"{name} must lie in [0, 2**64), got {value}")
+    return value
 
 
 def draw_seed(rng: np.random.Generator) -> int:

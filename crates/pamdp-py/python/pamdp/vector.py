@@ -29,7 +29,7 @@ from gymnasium.vector.utils import batch_space
 
 from pamdp import _core
 from pamdp.envs import HARD_MOVE_ACTUATORS, ActionFormat, DomainName, PamdpEnv, VariantName, check_n_actuators
-from pamdp.seeds import check_seed, draw_seed
+from pamdp.seeds import as_integer, check_seed, draw_seed
 
 
 class PamdpVectorEnv(VectorEnv):
@@ -56,6 +56,8 @@ class PamdpVectorEnv(VectorEnv):
         as :class:`pamdp.envs.PamdpEnv` takes them, truncated after ``max_episode_steps``."""
         num_threads = _positive_int("num_threads", num_threads)
         self.num_envs = _positive_int("num_envs", num_envs)
+        if max_episode_steps is not None:
+            max_episode_steps = _positive_int("max_episode_steps", max_episode_steps, 2**32)
         n_actuators = check_n_actuators(n_actuators)
         single = PamdpEnv(domain, variant, action_format, render_mode, n_actuators)
         self.core = _core.CoreVecEnv(
@@ -81,7 +83,8 @@ class PamdpVectorEnv(VectorEnv):
         if options:
             raise ValueError(f"reset takes no options, got {sorted(options)}")
         seeds = self._seeds(seed)
-        super().reset(seed=seed if isinstance(seed, (int, np.integer)) else None)
+        # Gymnasium's own seeding takes only Python integers (not numpy ones).
+        super().reset(seed=seeds[0] if as_integer(seed) is not None else None)
         return self.core.reset(seeds), {}
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
@@ -120,19 +123,30 @@ class PamdpVectorEnv(VectorEnv):
             self._seeded = True
             rng = np.random.default_rng()
             return [draw_seed(rng) for _ in range(self.num_envs)]
-        self._seeded = True
-        if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
+        if as_integer(seed) is not None:
             first = check_seed(seed)
-            return [check_seed(first + i, f"seed + {i}") for i in range(self.num_envs)]
-        if isinstance(seed, (list, tuple)) and len(seed) == self.num_envs:
-            return [None if s is None else check_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
-        raise ValueError(f"seed must be an integer, None or a list of {self.num_envs} seeds, got {seed!r}")
+            seeds: list[int | None] = [check_seed(first + i, f"seed + {i}") for i in range(self.num_envs)]
+        elif isinstance(seed, (list, tuple)) and len(seed) == self.num_envs:
+            seeds = [None if s is None else check_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
+        else:
+            raise ValueError(f"seed must be an integer, None or a list of {self.num_envs} seeds, got {seed!r}")
+        # Only seeds that were all accepted count as the first seeding.
+        self._seeded = True
+        return seeds
 
 
-def _positive_int(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
-    return int(value)
+def _positive_int(name: str, value: Any, limit: int = 2**64) -> int:
+    """``value`` as an ``int`` if it is an integer from 1 to ``limit - 1`` (the core's range)."""
+    count = as_integer(value)
+    if count is None or not 1 <= count < limit:
+        raise ValueError(f"{name} must be a positive integer below {_power_of_two(limit)}, got {value!r}")
+    return count
+
+
+def _power_of_two(limit: int) -> str:
+    """``limit`` as ``2**k`` where it is a power of two."""
+    k = limit.bit_length() - 1
+    return f"2**{k}" if limit == 1 << k else str(limit)
 
 
 class GoalVectorEnv(PamdpVectorEnv):

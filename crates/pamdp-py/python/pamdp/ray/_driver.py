@@ -25,24 +25,28 @@ def run_one_experiment(
     ``dir`` on the connected cluster and returns its summary."""
     config = experiment["config"]
     start = time.monotonic()
-    pending = _core.open_experiment(config, dir, force, save_agents)
-    skipped = [run for run in range(experiment["runs"]) if run not in pending]
-    reporter = Progress(experiment["name"], len(pending), experiment["runs"], experiment["episodes"], enabled=progress)
-    task = ray.remote(_worker.compute_run).options(num_cpus=1, max_retries=max_retries, retry_exceptions=False)
-    refs = {task.remote(_core.VERSION, config, run, save_agents): run for run in pending}
-    try:
-        while refs:
-            ready, _ = ray.wait(list(refs), num_returns=1, timeout=10.0)
-            for ref in ready:
-                run = refs.pop(ref)
-                result = ray.get(ref)
-                _core.store_run(dir, run, result["files"])
-                reporter.run_finished(result["episodes"])
-    except BaseException:
-        for ref in refs:
-            ray.cancel(ref, force=True)
-        raise
-    reporter.line()
-    return _core.close_experiment(
-        config, dir, seconds=time.monotonic() - start, computed=sorted(pending), skipped=skipped
-    )
+    pending, lock = _core.open_experiment(config, dir, force, save_agents)
+    # The directory stays locked against other pamdp writers until it is closed.
+    with lock:
+        skipped = [run for run in range(experiment["runs"]) if run not in pending]
+        reporter = Progress(
+            experiment["name"], len(pending), experiment["runs"], experiment["episodes"], enabled=progress
+        )
+        task = ray.remote(_worker.compute_run).options(num_cpus=1, max_retries=max_retries, retry_exceptions=False)
+        refs = {task.remote(_core.VERSION, config, run, save_agents): run for run in pending}
+        try:
+            while refs:
+                ready, _ = ray.wait(list(refs), num_returns=1, timeout=10.0)
+                for ref in ready:
+                    run = refs.pop(ref)
+                    result = ray.get(ref)
+                    _core.store_run(dir, run, result["files"])
+                    reporter.run_finished(result["episodes"])
+        except BaseException:
+            for ref in refs:
+                ray.cancel(ref, force=True)
+            raise
+        reporter.line()
+        return _core.close_experiment(
+            config, dir, seconds=time.monotonic() - start, computed=sorted(pending), skipped=skipped
+        )
